@@ -1,0 +1,179 @@
+# omnileap: the one build.
+#
+#   make              build every library, tool and test binary into build/
+#   make test         build and run every test; last line "N passed, N failed"
+#   make bench        run the benchmarks (medians, p99, max, callgrind counts)
+#   make run          the main job (eight-direction jump sequence on the model)
+#   make fuzz         long libFuzzer runs (ASan+UBSan)
+#   make clean
+#   make CONFIG=<name>  choose a robot configuration from linker-free-config/
+#
+# Layout of the build tree (CONFIG is part of every object path, so two
+# configurations never share an object):
+#   build/obj/<CONFIG>/<mode>/<source>.o    mode = release (tools, bench) or
+#                                           check (tests: asserts and Eigen's
+#                                           runtime heap guard live)
+#   build/obj/<CONFIG>/<mode>/lib/lib<module>.a
+#   build/bin/<tool>                        tools of the last CONFIG built
+#   build/test/<CONFIG>/<group>             gtest binaries
+#   build/bench/                            benchmark binaries and results
+#
+# A "module" is one directory with .cpp files under control/, drivers/,
+# hil/, firmware/ or platform/; it becomes one static library. Tools
+# (tools/<name>/) and test groups (tests/unit/<group>/, tests/bench/<name>/)
+# list the modules they link in a file named LIBS, so one broken module does
+# not stop the others from building.
+
+SHELL := /bin/bash
+.DEFAULT_GOAL := all
+
+CONFIG ?= mini_cheetah
+CONFIG_DIR := linker-free-config/$(CONFIG)
+ifeq ($(wildcard $(CONFIG_DIR)/omnileap_config.hpp),)
+$(error CONFIG=$(CONFIG): no $(CONFIG_DIR)/omnileap_config.hpp; available: $(notdir $(patsubst %/omnileap_config.hpp,%,$(wildcard linker-free-config/*/omnileap_config.hpp))))
+endif
+-include $(CONFIG_DIR)/config.mk
+
+B := build
+OBJROOT := $(B)/obj/$(CONFIG)
+BIN := $(B)/bin
+TESTBIN := $(B)/test/$(CONFIG)
+BENCHBIN := $(B)/bench/bin
+
+CXX ?= g++
+ifeq ($(CXX),c++)
+CXX := g++
+endif
+CXXSTD := -std=c++17
+EIGEN_INC := /usr/include/eigen3
+# Target CPU flags come from the config (config.mk); -march=native by default.
+MARCH ?= -march=native
+
+COMMON_FLAGS := $(CXXSTD) -isystem $(EIGEN_INC) -I. -Ilinker-free-config -I$(CONFIG_DIR) \
+  -DEIGEN_RUNTIME_NO_MALLOC -MMD -MP -pipe
+# The no-heap folders: no exceptions, no RTTI, every warning an error.
+STRICT_FLAGS := -fno-exceptions -fno-rtti -fno-threadsafe-statics \
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promotion -Werror
+# Tools and tests may allocate and throw (gtest does); warnings still errors.
+LOOSE_FLAGS := -Wall -Wextra -Wshadow -Werror
+RELEASE_FLAGS := -O3 $(MARCH) -DNDEBUG -g
+CHECK_FLAGS := -O1 $(MARCH) -g -fno-omit-frame-pointer
+STRICT_DIRS := control/% drivers/% hil/% firmware/% platform/%
+
+flags_for = $(COMMON_FLAGS) \
+  $(if $(filter $(STRICT_DIRS),$(1)),$(STRICT_FLAGS),$(LOOSE_FLAGS)) \
+  $(if $(findstring /check/,$(2)),$(CHECK_FLAGS),$(RELEASE_FLAGS))
+
+LDLIBS_COMMON := -lpthread -lutil
+
+# ---------------------------------------------------------------- deps ----
+# Checks the Debian packages the build needs; installs them when root,
+# otherwise stops with the exact command.
+DEPS_STAMP := $(B)/.deps-ok
+$(DEPS_STAMP): tools/install-deps.sh
+	@bash tools/install-deps.sh
+	@mkdir -p $(B) && touch $@
+deps: $(DEPS_STAMP)
+
+# -------------------------------------------------------------- modules ---
+MODULE_SRCS := $(wildcard control/*/*.cpp drivers/*/*.cpp hil/*/*.cpp firmware/*/*.cpp platform/*/*.cpp firmware/*.cpp platform/*.cpp)
+MODULES := $(sort $(patsubst %/,%,$(dir $(MODULE_SRCS))))
+lib_name = $(subst /,_,$(1))
+lib_path = $(OBJROOT)/$(2)/lib/lib$(call lib_name,$(1)).a
+module_objs = $(patsubst %.cpp,$(OBJROOT)/$(2)/%.o,$(wildcard $(1)/*.cpp))
+
+define MODULE_RULES
+$(call lib_path,$(1),$(2)): $(call module_objs,$(1),$(2))
+	@mkdir -p $$(@D)
+	@rm -f $$@
+	ar rcs $$@ $$^
+endef
+$(foreach m,$(MODULES),$(foreach x,release check,$(eval $(call MODULE_RULES,$(m),$(x)))))
+
+# libs a tool/test dir links: the modules named in its LIBS file that have
+# sources (header-only modules need no library).
+libs_of = $(foreach m,$(filter $(MODULES),$(shell cat $(1)/LIBS 2>/dev/null)),$(call lib_path,$(m),$(2)))
+
+# ------------------------------------------------------------- compile ----
+$(OBJROOT)/release/%.o: %.cpp | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CXX) $(call flags_for,$<,$@) -c $< -o $@
+$(OBJROOT)/check/%.o: %.cpp | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CXX) $(call flags_for,$<,$@) -c $< -o $@
+
+# Binaries of build/bin belong to one CONFIG at a time: relink when it changes.
+CONFIG_STAMP := $(BIN)/.config
+$(CONFIG_STAMP): FORCE
+	@mkdir -p $(@D)
+	@echo $(CONFIG) | cmp -s - $@ || echo $(CONFIG) > $@
+FORCE:
+
+# --------------------------------------------------------------- tools ----
+TOOL_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tools/*/*.cpp))))
+TOOLS := $(foreach d,$(TOOL_DIRS),$(BIN)/$(notdir $(d)))
+define TOOL_RULES
+$(BIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/release/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),release) $(CONFIG_STAMP)
+	@mkdir -p $$(@D)
+	$(CXX) $(RELEASE_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON) $$(TOOL_LDLIBS_$(notdir $(1)))
+endef
+$(foreach d,$(TOOL_DIRS),$(eval $(call TOOL_RULES,$(d))))
+
+# --------------------------------------------------------------- tests ----
+# tests/unit/<group>/*.cpp -> one gtest binary per group (check mode).
+# A group that defines main() itself lists "own-main" in its LIBS file.
+GTEST_LIBS := -lgtest -lpthread
+TEST_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/unit/*/*.cpp))))
+TESTS := $(foreach d,$(TEST_DIRS),$(TESTBIN)/$(notdir $(d)))
+define TEST_RULES
+$(TESTBIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/check/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),check)
+	@mkdir -p $$(@D)
+	$(CXX) $(CHECK_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group \
+	  $$(if $$(filter own-main,$$(shell cat $(1)/LIBS 2>/dev/null)),-lgtest,-lgtest_main -lgtest) $(LDLIBS_COMMON)
+endef
+$(foreach d,$(TEST_DIRS),$(eval $(call TEST_RULES,$(d))))
+
+# tests/bench/<name>/*.cpp -> one benchmark binary each (release mode).
+BENCH_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/bench/*/*.cpp))))
+BENCHES := $(foreach d,$(BENCH_DIRS),$(BENCHBIN)/$(notdir $(d)))
+define BENCH_RULES
+$(BENCHBIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/release/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),release)
+	@mkdir -p $$(@D)
+	$(CXX) $(RELEASE_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON)
+endef
+$(foreach d,$(BENCH_DIRS),$(eval $(call BENCH_RULES,$(d))))
+
+# Extra rules that belong to one part of the tree (fuzz targets, plots, ...).
+-include $(wildcard tests/*/rules.mk tools/*/rules.mk hil/*/rules.mk)
+
+# -------------------------------------------------------------- targets ---
+# The second configuration that "make test" builds and runs, to prove the code
+# is parameterised by the config and not by constants.
+SECOND_CONFIG := mini_cheetah_24nm
+
+all: $(TOOLS) $(TESTS) $(BENCHES)
+
+tools: $(TOOLS)
+tests-build: $(TESTS) $(TOOLS) $(TEST_EXTRA_DEPS)
+
+test: tests-build
+	@$(MAKE) --no-print-directory CONFIG=$(SECOND_CONFIG) second-config-tests
+	@bash tests/run_tests.sh --config $(CONFIG) --second $(SECOND_CONFIG)
+
+# Only the groups that check the configuration itself run under the second config.
+SECOND_CONFIG_GROUPS := config kinematics
+second-config-tests: $(filter $(addprefix $(TESTBIN)/,$(SECOND_CONFIG_GROUPS)),$(TESTS))
+
+bench: $(BENCHES) $(TOOLS) $(BENCH_EXTRA_DEPS)
+	@bash tests/bench/run_bench.sh
+
+run: $(TOOLS)
+	@bash tools/run-main-job.sh
+
+clean:
+	rm -rf $(B)
+
+.PHONY: all tools tests-build test second-config-tests bench run clean deps fuzz FORCE
+
+DEPFILES := $(shell find $(B)/obj -name '*.d' 2>/dev/null)
+-include $(DEPFILES)
