@@ -3,6 +3,7 @@
 #pragma once
 
 #include "common/mini_cheetah_base.hpp"
+#include "common/module_params.hpp"
 
 namespace omnileap::config {
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "common/mini_cheetah_base.hpp"
+#include "common/module_params.hpp"
 
 namespace omnileap::config {
 namespace mini_cheetah_24nm {
