@@ -6,4 +6,20 @@
 
 namespace omnileap::config {
 
+// IMU on CAN (drivers/imu/, message table in drivers/imu/README.md): three
+// standard-ID frames per sample, each carrying the same 8-bit sequence.
+struct ImuCanParams {
+  int bus;                 // bus index the IMU publishes on
+  unsigned quat_id;        // orientation quaternion w,x,y,z: 4 x int14 + seq
+  unsigned gyro_id;        // angular rate: 3 x int16 + seq
+  unsigned accel_id;       // specific force: 3 x int16 + seq
+  double gyro_range;       // rad/s at int16 +-32767
+  double accel_range;      // m/s^2 at int16 +-32767
+};
+// +-2000 deg/s and +-16 g full scale (common MEMS IMU ranges); IDs above the
+// motor IDs and the master ID so they never collide with actuator traffic.
+// Bus 4 = a fifth, IMU-only bus: three frames per 1 ms sample (~330 bits)
+// do not fit on a motor bus that is already 62-75 % loaded at 1 Mbit/s.
+inline constexpr ImuCanParams kImuCan{4, 0x100u, 0x101u, 0x102u, 34.906585039886590, 156.90640};
+
 }  // namespace omnileap::config
