@@ -1,0 +1,21 @@
+// Forward dynamics of the Mini Cheetah tree by Featherstone's
+// articulated-body algorithm (ABA), O(n), and the simulator's state
+// integrator. Same tree, inertias, armature and conventions as
+// dyn::RobotModel (control/dynamics/robot_model.hpp).
+#pragma once
+
+#include "control/dynamics/robot_model.hpp"
+
+namespace omnileap::hil {
+
+// vdot from H vdot + c = [0_6; tau] + sum_i J_i^T f_i, without forming H.
+// foot_force_world[i]: world-frame force applied AT foot i (nullptr: none).
+void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const Vec12& tau,
+                     const Vec3 foot_force_world[4], dyn::VecV& vdot);
+
+// Semi-implicit Euler: velocities first (v += vdot dt), then positions with
+// the NEW velocities: q += qd dt, position += R v_body dt (R before the
+// step), orientation <- orientation * exp(omega_body dt), renormalised.
+void integrate(dyn::RobotState& s, const dyn::VecV& vdot, double dt);
+
+}  // namespace omnileap::hil
