@@ -6,4 +6,38 @@
 
 namespace omnileap::config {
 
+// Minimum-jerk CoM planner (paper Sec. III-A): time allocation of the push.
+// The push is three segments = the three phases of a trapezoidal velocity
+// profile (ramp, hold, ramp); see control/planner/README.md.
+struct PlannerParams {
+  // Share of the push duration taken by each segment (ramp, hold, ramp).
+  // Each > 0, sum 1.
+  double phase_fraction[3];
+  // Push duration range, s. The paper's push lasts under 0.5 s (Sec. IV-B).
+  double t_min;
+  double t_max;
+  // Per-axis horizontal acceleration allowed in the trapezoid's ramps, m/s^2.
+  // Friction bounds it by mu * g (with the feet loaded by body weight only);
+  // half of that leaves room for the quintic's overshoot of the trapezoid
+  // and for the VMC's feedback.
+  double a_xy_max;
+};
+
+inline constexpr PlannerParams kPlanner{
+    {0.35, 0.30, 0.35},
+    0.25,
+    0.45,
+    2.45,   // 0.5 * mu * g with mu = 0.5 (Table I)
+};
+
+static_assert(kPlanner.phase_fraction[0] > 0.0 && kPlanner.phase_fraction[1] > 0.0 &&
+                  kPlanner.phase_fraction[2] > 0.0,
+              "planner: every phase needs a positive duration");
+static_assert(kPlanner.phase_fraction[0] + kPlanner.phase_fraction[1] + kPlanner.phase_fraction[2] > 1.0 - 1e-12 &&
+                  kPlanner.phase_fraction[0] + kPlanner.phase_fraction[1] + kPlanner.phase_fraction[2] < 1.0 + 1e-12,
+              "planner: phase fractions must sum to 1");
+static_assert(kPlanner.t_min > 0.0 && kPlanner.t_min <= kPlanner.t_max && kPlanner.t_max < 0.5,
+              "planner: push duration range must be positive and under 0.5 s");
+static_assert(kPlanner.a_xy_max > 0.0, "planner: horizontal acceleration limit must be positive");
+
 }  // namespace omnileap::config

@@ -1,0 +1,191 @@
+// Closed-form minimum-jerk solve (Richter, Bry & Roy) for three quintic
+// segments per axis with fixed end states and interior knot positions.
+//
+// Per axis the free knot derivatives are d_P = (v1, a1, v2, a2). With the
+// segment jerk costs J_s = b_s^T H_s b_s (quintic_segment.hpp), the
+// stationarity condition dJ/dd_P = 0 reads R_PP d_P = -R_PF d_F with
+//   R_PP = [A1 B; B^T A2],  A1 = H1[va,va] + H2[va0,va0],  B = H2[va0,va1],
+//                           A2 = H2[va1,va1] + H3[va0,va0]
+// (va = rows/cols 4,5 = right-end v, a; va0 = rows 1,2 = left-end v, a).
+// R_PP depends on the durations only, so it is factored once per plan (2x2
+// blocks, Schur complement, explicit 2x2 inverses) and shared by the three
+// axes; per axis the work is the right-hand side and four 2x2 products.
+#include "control/planner/min_jerk_planner.hpp"
+
+#include <cmath>
+
+#include "control/planner/quintic_segment.hpp"
+#include "control/planner/time_allocation.hpp"
+
+namespace omnileap::plan {
+
+namespace {
+
+// Only the rows of a segment's Hessian that multiply its own v, a (rows 1,2
+// and 4,5) are needed.
+struct SegmentHessian {
+  double H[6][6];
+};
+
+void segmentHessian(double h, SegmentHessian& out) {
+  // ip[k] = h^(k - 5), k = e_m + e_n in 0..4.
+  double ip[5];
+  ip[4] = 1.0 / h;
+  for (int k = 3; k >= 0; --k) ip[k] = ip[k + 1] * ip[4];
+  for (int m = 0; m < 6; ++m)
+    for (int n = 0; n < 6; ++n) out.H[m][n] = kUnitJerkHessian[m][n] * ip[kBoundaryOrder[m] + kBoundaryOrder[n]];
+}
+
+// 2x2 matrix [[a, b], [c, d]].
+struct M2 {
+  double a, b, c, d;
+};
+inline M2 mul(const M2& x, const M2& y) {
+  return {x.a * y.a + x.b * y.c, x.a * y.b + x.b * y.d, x.c * y.a + x.d * y.c, x.c * y.b + x.d * y.d};
+}
+inline M2 inv(const M2& x) {
+  const double id = 1.0 / (x.a * x.d - x.b * x.c);
+  return {x.d * id, -x.b * id, -x.c * id, x.a * id};
+}
+inline void apply(const M2& x, const double v[2], double out[2]) {
+  out[0] = x.a * v[0] + x.b * v[1];
+  out[1] = x.c * v[0] + x.d * v[1];
+}
+
+// Everything of the solve that depends on the durations only.
+struct Factorization {
+  double h[3];
+  SegmentHessian seg[3];
+  M2 a1_inv;   // A1^-1
+  M2 bt;       // B^T
+  M2 w;        // A1^-1 B
+  M2 s_inv;    // (A2 - B^T A1^-1 B)^-1
+};
+
+void factor(const SegmentTimes& t, Factorization& f) {
+  for (int s = 0; s < 3; ++s) {
+    f.h[s] = t.T[s + 1] - t.T[s];
+    segmentHessian(f.h[s], f.seg[s]);
+  }
+  const auto& H1 = f.seg[0].H;
+  const auto& H2 = f.seg[1].H;
+  const auto& H3 = f.seg[2].H;
+  const M2 a1{H1[4][4] + H2[1][1], H1[4][5] + H2[1][2], H1[5][4] + H2[2][1], H1[5][5] + H2[2][2]};
+  const M2 b{H2[1][4], H2[1][5], H2[2][4], H2[2][5]};
+  const M2 a2{H2[4][4] + H3[1][1], H2[4][5] + H3[1][2], H2[5][4] + H3[2][1], H2[5][5] + H3[2][2]};
+  f.a1_inv = inv(a1);
+  f.bt = {b.a, b.c, b.b, b.d};
+  f.w = mul(f.a1_inv, b);
+  const M2 btw = mul(f.bt, f.w);
+  f.s_inv = inv({a2.a - btw.a, a2.b - btw.b, a2.c - btw.c, a2.d - btw.d});
+}
+
+// One axis. Positions are taken relative to p0 (so the solve does not lose
+// digits to a large world offset) and p0 is added back to the constant term.
+void solveAxis(const Factorization& f, double p0, double v0, double a0, double p1, double p2, double p3, double v3,
+               double a3, double coeff[3][6]) {
+  const auto& H1 = f.seg[0].H;
+  const auto& H2 = f.seg[1].H;
+  const auto& H3 = f.seg[2].H;
+  const double q1 = p1 - p0;
+  const double q2 = p2 - p0;
+  const double q3 = p3 - p0;
+  // g = -R_PF d_F (the position columns 0 and 3 of each H: q_left, q_right).
+  double g1[2], g2[2];
+  for (int i = 0; i < 2; ++i) {
+    g1[i] = -(H1[4 + i][1] * v0 + H1[4 + i][2] * a0 + H1[4 + i][3] * q1 + H2[1 + i][0] * q1 + H2[1 + i][3] * q2);
+    g2[i] = -(H2[4 + i][0] * q1 + H2[4 + i][3] * q2 + H3[1 + i][0] * q2 + H3[1 + i][3] * q3 + H3[1 + i][4] * v3 +
+              H3[1 + i][5] * a3);
+  }
+  // x2 = S^-1 (g2 - B^T A1^-1 g1),  x1 = A1^-1 (g1 - B x2) = A1^-1 g1 - W x2.
+  double y1[2], t[2], x1[2], x2[2], wx[2];
+  apply(f.a1_inv, g1, y1);
+  apply(f.bt, y1, t);
+  const double r2[2] = {g2[0] - t[0], g2[1] - t[1]};
+  apply(f.s_inv, r2, x2);
+  apply(f.w, x2, wx);
+  x1[0] = y1[0] - wx[0];
+  x1[1] = y1[1] - wx[1];
+
+  const double b1[6] = {0.0, v0, a0, q1, x1[0], x1[1]};
+  const double b2[6] = {q1, x1[0], x1[1], q2, x2[0], x2[1]};
+  const double b3[6] = {q2, x2[0], x2[1], q3, v3, a3};
+  quinticFromBoundary(b1, f.h[0], coeff[0]);
+  quinticFromBoundary(b2, f.h[1], coeff[1]);
+  quinticFromBoundary(b3, f.h[2], coeff[2]);
+  for (int s = 0; s < 3; ++s) coeff[s][0] += p0;
+}
+
+bool finite3(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+bool validTimes(const SegmentTimes& t) {
+  // Written so that NaN fails every comparison.
+  return t.T[0] == 0.0 && t.T[1] > t.T[0] && t.T[2] > t.T[1] && t.T[3] > t.T[2] && std::isfinite(t.T[3]);
+}
+
+void hold(const Vec3& p0, const SegmentTimes& t, MinJerkTrajectory& out) {
+  out.times = validTimes(t) ? t : kHoldTimes;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double p = std::isfinite(p0[axis]) ? p0[axis] : 0.0;
+    for (int s = 0; s < 3; ++s) {
+      out.coeff[axis][s][0] = p;
+      for (int k = 1; k < 6; ++k) out.coeff[axis][s][k] = 0.0;
+    }
+  }
+}
+
+}  // namespace
+
+PlanStatus planWithTimes(const PlanRequest& r, const SegmentTimes& t, MinJerkTrajectory& out) {
+  if (!(validTimes(t) && finite3(r.p0) && finite3(r.v0) && finite3(r.a0) && finite3(r.p_end) && finite3(r.v_end) &&
+        finite3(r.a_end))) {
+    hold(r.p0, t, out);
+    return PlanStatus::kBadInput;
+  }
+  Factorization f;
+  factor(t, f);
+  out.times = t;
+  for (int axis = 0; axis < 3; ++axis) {
+    double p1, p2;
+    trapezoidKnots(r.p0[axis], r.v0[axis], r.p_end[axis], r.v_end[axis], f.h, &p1, &p2);
+    solveAxis(f, r.p0[axis], r.v0[axis], r.a0[axis], p1, p2, r.p_end[axis], r.v_end[axis], r.a_end[axis],
+              out.coeff[axis]);
+  }
+  // Extreme durations (e.g. 1e-200 s) can overflow the scaled Hessian.
+  for (int axis = 0; axis < 3; ++axis)
+    for (int s = 0; s < 3; ++s)
+      for (int k = 0; k < 6; ++k)
+        if (!std::isfinite(out.coeff[axis][s][k])) {
+          hold(r.p0, t, out);
+          return PlanStatus::kBadInput;
+        }
+  return PlanStatus::kOk;
+}
+
+PlanStatus plan(const PlanRequest& r, const config::PlannerParams& params, MinJerkTrajectory& out) {
+  return planWithTimes(r, allocateTimes(r, params), out);
+}
+
+void evaluate(const MinJerkTrajectory& traj, double t, TrajectorySample& out) {
+  const double* T = traj.times.T;
+  if (!(t > 0.0)) t = 0.0;  // also NaN
+  if (t > T[3]) t = T[3];
+  const int s = t < T[1] ? 0 : (t < T[2] ? 1 : 2);
+  const double tau = t - T[s];
+  for (int axis = 0; axis < 3; ++axis) {
+    const double* c = traj.coeff[axis][s];
+    out.p[axis] = c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5]))));
+    out.v[axis] = c[1] + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4] + tau * 5.0 * c[5])));
+    out.a[axis] = 2.0 * c[2] + tau * (6.0 * c[3] + tau * (12.0 * c[4] + tau * 20.0 * c[5]));
+    out.jerk[axis] = 6.0 * c[3] + tau * (24.0 * c[4] + tau * 60.0 * c[5]);
+  }
+}
+
+double jerkCost(const MinJerkTrajectory& traj) {
+  double j = 0.0;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int s = 0; s < 3; ++s) j += quinticJerkCost(traj.coeff[axis][s], traj.times.T[s + 1] - traj.times.T[s]);
+  return j;
+}
+
+}  // namespace omnileap::plan
