@@ -22,4 +22,16 @@ struct ImuCanParams {
 // do not fit on a motor bus that is already 62-75 % loaded at 1 Mbit/s.
 inline constexpr ImuCanParams kImuCan{4, 0x100u, 0x101u, 0x102u, 34.906585039886590, 156.90640};
 
+// CAN buses (drivers/can/, drivers/slcan/; see drivers/can/README.md).
+struct CanBusParams {
+  bool deliver_error_frames;    // hand error frames to receive() (else only counted and decoded into state())
+  bool socketcan_loopback;      // CAN_RAW_LOOPBACK: other sockets on this host see our frames
+  int socketcan_rcvbuf;         // SO_RCVBUF bytes, 0 = kernel default
+  int slcan_bitrate_code;       // S0..S8; S8 = 1 Mbit/s (the actuator buses)
+  int slcan_answer_timeout_ms;  // wait per command when opening (CANable firmware never answers)
+  bool slcan_timestamps;        // send Z1 (adapter ms stamps on received frames)
+  unsigned slcan_uart_baud;     // termios speed; USB CDC adapters ignore it
+};
+inline constexpr CanBusParams kCanBus{false, true, 0, 8, 50, false, 115200u};
+
 }  // namespace omnileap::config
