@@ -1,9 +1,27 @@
-// Parameters of the flight module (types and Mini Cheetah defaults), in
-// namespace omnileap::config. Owned by that module; see module_params.hpp.
+// Parameters of the flight controller (control/flight/): joint PD to the
+// landing posture. Types and Mini Cheetah defaults, namespace omnileap::config.
 #pragma once
 
 #include "common/config_types.hpp"
 
 namespace omnileap::config {
+
+struct FlightParams {
+  double kp[kJointsPerLeg];   // joint PD during flight, N m / rad (abad, hip, knee)
+  double kd[kJointsPerLeg];   // N m s / rad
+  double landing_height;      // body height the landing posture is built for (m)
+  double raibert_gain;        // foot placement shift per unit take-off speed (s): dx = gain * v
+  double max_placement_shift; // |foot shift| cap (m)
+  double foot_width_extra;    // extra lateral foot placement beyond the hip (m)
+};
+
+inline constexpr FlightParams kFlight{
+    {20.0, 20.0, 20.0},
+    {0.6, 0.6, 0.6},
+    0.27,
+    0.08,
+    0.06,
+    0.0,
+};
 
 }  // namespace omnileap::config

@@ -1,9 +1,48 @@
-// Parameters of the jump module (types and Mini Cheetah defaults), in
-// namespace omnileap::config. Owned by that module; see module_params.hpp.
+// Parameters of the jump phase machine (control/jump/): phase durations, the
+// mapping of a jump command into Table I's take-off box, and the bad-input
+// thresholds. Types and Mini Cheetah defaults, namespace omnileap::config.
 #pragma once
 
 #include "common/config_types.hpp"
 
 namespace omnileap::config {
+
+struct JumpParams {
+  double prepare_duration;    // s, settle on four feet before the push
+  double landing_duration;    // s, WBC landing before STAND
+  double takeoff_vz;          // m/s, default vertical take-off speed (Table I: 1.5..3.5)
+  double takeoff_az;          // m/s^2, vertical acceleration at take-off (Table I: 10..40)
+  double takeoff_dz;          // m, vertical displacement of the push (Table I: +-0.05)
+  double landing_early;       // fraction of the predicted flight time after which LANDING starts
+  double max_push_yaw;        // rad, yaw turned during the push
+  double max_takeoff_yaw_rate;// rad/s, yaw rate at take-off (carried through the flight)
+  double stand_height;        // m, body height in STAND
+  double wbc_period_ticks;    // WBC runs every N controller ticks (500 Hz at 1 kHz)
+  // Bad input: beyond these the controller goes SAFE.
+  double max_abs_gyro;        // rad/s
+  double max_quat_norm_error; // | |q| - 1 |
+  double joint_limit_margin;  // rad beyond the configured joint range
+  double max_tilt;            // rad, roll or pitch beyond which the robot is unsafe
+  // The damping command of the SAFE state.
+  double safe_kd;             // N m s / rad
+};
+
+inline constexpr JumpParams kJump{
+    0.15,    // prepare
+    0.60,    // landing
+    1.6,     // vz
+    10.0,    // az
+    0.05,    // dz
+    0.80,    // landing_early
+    0.15,    // max push yaw
+    1.5,     // max take-off yaw rate
+    0.27,    // stand height
+    2.0,     // WBC at 500 Hz
+    40.0,    // gyro
+    0.1,     // quaternion norm
+    0.3,     // joint margin
+    1.0,     // tilt (57 deg)
+    1.0,     // safe kd
+};
 
 }  // namespace omnileap::config

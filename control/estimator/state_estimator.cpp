@@ -1,0 +1,113 @@
+#include "control/estimator/state_estimator.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "control/kinematics/leg_kinematics.hpp"
+
+namespace omnileap::est {
+
+namespace {
+const Vec3 kGravity(0.0, 0.0, -config::kRobot.gravity);
+}
+
+StateEstimator::StateEstimator() {
+  for (int i = 0; i < kNumLegs; ++i) {
+    st_.foot_body[i].setZero();
+    st_.foot_world[i].setZero();
+    st_.foot_force_world[i].setZero();
+    anchor_[i].setZero();
+  }
+}
+
+void StateEstimator::kinematics(const SensorData& s, Vec3 foot_vel_body[kNumLegs]) {
+  st_.orientation = s.imu.orientation.normalized();
+  st_.R = st_.orientation.toRotationMatrix();
+  st_.omega_body = s.imu.gyro;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const kin::LegParams lp = kin::legParams(leg);
+    const Vec3 q = s.joints.q.segment<3>(3 * leg);
+    Vec3 p_leg;
+    Mat3 J;
+    kin::footPositionAndJacobian(lp, q, p_leg, J);
+    st_.foot_body[leg] = lp.abad_location + p_leg;
+    foot_vel_body[leg] = J * s.joints.qd.segment<3>(3 * leg);
+    // tau = -J^T f_body  =>  f_body = -J^-T tau (the ground's force on the foot).
+    // Near a singular pose (leg straight) the estimate is meaningless: zero.
+    const Mat3 Jt = J.transpose();
+    Vec3 f_body = Vec3::Zero();
+    if (std::abs(Jt.determinant()) > 1e-6) f_body = -(Jt.inverse() * s.joints.tau.segment<3>(3 * leg));
+    st_.foot_force_world[leg] = st_.R * f_body;
+  }
+}
+
+void StateEstimator::reset(const SensorData& s, double x, double y) {
+  Vec3 vel[kNumLegs];
+  kinematics(s, vel);
+  double z = 0.0;
+  for (int leg = 0; leg < kNumLegs; ++leg) z += -(st_.R * st_.foot_body[leg]).z();
+  st_.p = Vec3(x, y, z / kNumLegs);
+  st_.v.setZero();
+  st_.accel_world.setZero();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    anchor_[leg] = st_.p + st_.R * st_.foot_body[leg];
+    anchor_[leg].z() = 0.0;
+    anchored_[leg] = true;
+    st_.contact[leg] = true;
+    st_.foot_world[leg] = anchor_[leg];
+  }
+  st_.time = s.time;
+  last_time_ = s.time;
+  initialised_ = true;
+}
+
+void StateEstimator::update(const SensorData& s, const bool scheduled[kNumLegs]) {
+  if (!initialised_) {
+    reset(s);
+    return;
+  }
+  const auto& P = config::kEstimator;
+  double dt = s.time - last_time_;
+  if (!(dt > 0.0 && dt < 0.05)) dt = P.nominal_dt;
+  last_time_ = s.time;
+  st_.time = s.time;
+
+  Vec3 foot_vel[kNumLegs];
+  kinematics(s, foot_vel);
+
+  // Predict with the IMU.
+  st_.accel_world = st_.R * s.imu.accel + kGravity;
+  st_.p += st_.v * dt + 0.5 * st_.accel_world * dt * dt;
+  st_.v += st_.accel_world * dt;
+
+  // Contacts: scheduled, and confirmed by the force estimate once (then held
+  // until the schedule ends it), so a foot still in the air at the start of
+  // LANDING does not count as standing.
+  Vec3 v_sum = Vec3::Zero(), p_sum = Vec3::Zero();
+  int n = 0;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (!scheduled[leg]) {
+      st_.contact[leg] = false;
+      anchored_[leg] = false;
+      continue;
+    }
+    if (!anchored_[leg] && st_.foot_force_world[leg].z() > P.touchdown_force) {
+      anchor_[leg] = st_.p + st_.R * st_.foot_body[leg];
+      anchor_[leg].z() = 0.0;
+      anchored_[leg] = true;
+    }
+    st_.contact[leg] = anchored_[leg];
+    if (!anchored_[leg]) continue;
+    const Vec3& pb = st_.foot_body[leg];
+    v_sum += -st_.R * (foot_vel[leg] + st_.omega_body.cross(pb));
+    p_sum += anchor_[leg] - st_.R * pb;
+    ++n;
+  }
+  if (n > 0) {
+    st_.v += P.velocity_gain * (v_sum / n - st_.v);
+    st_.p += P.position_gain * (p_sum / n - st_.p);
+  }
+  for (int leg = 0; leg < kNumLegs; ++leg) st_.foot_world[leg] = st_.p + st_.R * st_.foot_body[leg];
+}
+
+}  // namespace omnileap::est

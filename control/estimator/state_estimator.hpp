@@ -1,0 +1,53 @@
+// First state estimator: body orientation and angular rate from the IMU, CoM
+// (body origin) position and velocity from leg kinematics blended with the
+// IMU's acceleration, contacts from the phase schedule confirmed by a
+// touchdown force estimate. It sees only what the robot's sensors report
+// (SensorData), never a simulator's hidden state.
+//
+// Velocity: each stance foot i is still on the ground, so the body velocity
+// it implies is v_i = -R (J_i qd_i + omega x p_i) (p_i foot in the body
+// frame). The estimate predicts with the IMU (v += (R a_imu + g) dt) and
+// blends toward the mean of the v_i with a fixed gain per tick; in flight it
+// only predicts. Position: each foot's world position is latched when it
+// touches down (ground at z = 0); in stance the body position implied by
+// foot i is anchor_i - R p_i, blended the same way.
+#pragma once
+
+#include "control/common/robot_io.hpp"
+
+namespace omnileap::est {
+
+struct EstimatedState {
+  Mat3 R = Mat3::Identity();    // world <- body
+  Quat orientation = Quat::Identity();
+  Vec3 omega_body = Vec3::Zero();
+  Vec3 p = Vec3::Zero();        // body origin, world
+  Vec3 v = Vec3::Zero();        // world
+  Vec3 accel_world = Vec3::Zero();  // R a_imu + g: the body's acceleration
+  Vec3 foot_body[kNumLegs];     // foot positions in the body frame
+  Vec3 foot_world[kNumLegs];    // p + R foot_body
+  Vec3 foot_force_world[kNumLegs];  // ground force on each foot estimated from joint torques
+  bool contact[kNumLegs] = {false, false, false, false};  // scheduled and confirmed
+  double time = 0.0;
+};
+
+class StateEstimator {
+ public:
+  StateEstimator();
+  // Start with all four feet on flat ground at z = 0 under the robot, body
+  // at horizontal position xy (the world origin by default).
+  void reset(const SensorData& s, double x = 0.0, double y = 0.0);
+  // scheduled_contact: the phase machine's contact schedule.
+  void update(const SensorData& s, const bool scheduled_contact[kNumLegs]);
+  const EstimatedState& state() const { return st_; }
+
+ private:
+  void kinematics(const SensorData& s, Vec3 foot_vel_body[kNumLegs]);
+  EstimatedState st_;
+  Vec3 anchor_[kNumLegs];
+  bool anchored_[kNumLegs] = {false, false, false, false};
+  double last_time_ = 0.0;
+  bool initialised_ = false;
+};
+
+}  // namespace omnileap::est

@@ -1,0 +1,271 @@
+#include "control/jump/jump_controller.hpp"
+
+#include <cmath>
+
+#include "control/kinematics/leg_kinematics.hpp"
+
+namespace omnileap::jump {
+
+namespace {
+
+double yawOf(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+Mat3 rotZ(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(); }
+
+// 1-D quintic from (0, 0, 0) at t = 0 to (p1, v1, 0) at t = T: the yaw profile
+// of the push. Returns position and rate at t.
+void yawProfile(double p1, double v1, double T, double t, double& p, double& v) {
+  if (T <= 0.0) {
+    p = p1;
+    v = v1;
+    return;
+  }
+  const double s = std::fmin(std::fmax(t / T, 0.0), 1.0);
+  // Coefficients of p(s) = c3 s^3 + c4 s^4 + c5 s^5 with p(1) = p1,
+  // p'(1) = v1 T, p''(1) = 0 (p, p', p'' zero at s = 0).
+  const double w = v1 * T;
+  const double c3 = 10.0 * p1 - 4.0 * w;
+  const double c4 = -15.0 * p1 + 7.0 * w;
+  const double c5 = 6.0 * p1 - 3.0 * w;
+  p = ((c5 * s + c4) * s + c3) * s * s * s;
+  v = ((5.0 * c5 * s + 4.0 * c4) * s + 3.0 * c3) * s * s / T;
+}
+
+}  // namespace
+
+const char* toString(Phase p) {
+  switch (p) {
+    case Phase::kStand: return "STAND";
+    case Phase::kPrepare: return "PREPARE";
+    case Phase::kPush: return "PUSH";
+    case Phase::kFlight: return "FLIGHT";
+    case Phase::kLanding: return "LANDING";
+    case Phase::kSafe: return "SAFE";
+  }
+  return "?";
+}
+
+JumpController::JumpController() {
+  dampingCommand(last_stance_cmd_);
+  landing_posture_.q = flight::standingPosture();
+}
+
+void JumpController::reset(const SensorData& s, double x, double y) {
+  estimator_.reset(s, x, y);
+  status_ = ControllerStatus{};
+  has_pending_ = false;
+  stance_latched_ = false;
+  tick_count_ = 0;
+  enter(Phase::kStand, s.time);
+}
+
+bool JumpController::command(const JumpCommand& cmd) {
+  if (status_.phase != Phase::kStand || has_pending_) return false;
+  const TakeoffTarget t = mapJumpCommand(cmd);
+  if (!t.valid) return false;
+  pending_ = cmd;
+  has_pending_ = true;
+  return true;
+}
+
+void JumpController::enter(Phase p, double t) {
+  status_.phase = p;
+  status_.phase_start = t;
+  const bool stance = (p != Phase::kFlight);
+  for (int i = 0; i < kNumLegs; ++i) status_.scheduled_contact[i] = stance;
+  if (p == Phase::kLanding || p == Phase::kStand || p == Phase::kPrepare) stance_latched_ = false;
+}
+
+void JumpController::goSafe(SafeReason r, ActuatorCommand& out) {
+  status_.phase = Phase::kSafe;
+  status_.safe_reason = r;
+  dampingCommand(out);
+}
+
+void JumpController::startPush(double t) {
+  const est::EstimatedState& e = estimator_.state();
+  status_.target = mapJumpCommand(pending_);
+  status_.command_clamped = status_.target.clamped;
+  has_pending_ = false;
+  yaw0_ = yawOf(e.R);
+  const Mat3 Rz = rotZ(yaw0_);
+  plan::PlanRequest req;
+  req.p0 = e.p;
+  req.v0 = e.v;
+  req.a0 = Vec3::Zero();
+  req.p_end = e.p + Rz * status_.target.dp;
+  req.v_end = Rz * status_.target.v;
+  req.a_end = status_.target.a;
+  if (plan::plan(req, config::kPlanner, traj_) != plan::PlanStatus::kOk) {
+    // A finite hold trajectory was produced: stay on the ground.
+    enter(Phase::kStand, t);
+    return;
+  }
+  status_.jumps_started++;
+  status_.t_push = t;
+  enter(Phase::kPush, t);
+}
+
+void JumpController::stanceControl(const SensorData& s, ActuatorCommand& out, bool run_wbc) {
+  const est::EstimatedState& e = estimator_.state();
+  if (!run_wbc) {
+    out = last_stance_cmd_;
+    return;
+  }
+  // Body reference: over the feet in contact, roll = pitch = 0, yaw held.
+  int n = 0;
+  Vec3 centre = Vec3::Zero();
+  for (int i = 0; i < kNumLegs; ++i)
+    if (e.contact[i]) {
+      centre += e.foot_world[i];
+      ++n;
+    }
+  if (!stance_latched_) {
+    stance_yaw_ = yawOf(e.R);
+    stance_xy_ = e.p;
+    if (n >= 3) stance_latched_ = true;
+  }
+  Vec3 p_ref = stance_xy_;
+  if (n >= 3) p_ref.head<2>() = (centre / n).head<2>();
+  p_ref.z() = config::kJump.stand_height;
+  // Joint posture consistent with that reference: feet where they are in the
+  // world, expressed in the reference body frame.
+  const Mat3 R_ref = rotZ(stance_yaw_);
+  Vec12 q_post = flight::standingPosture();
+  for (int i = 0; i < kNumLegs; ++i) {
+    if (!e.contact[i]) {
+      q_post.segment<3>(3 * i) = landing_posture_.q.segment<3>(3 * i);
+      continue;
+    }
+    const Vec3 foot_b = R_ref.transpose() * (e.foot_world[i] - p_ref);
+    Vec3 q;
+    if (kin::inverseKinematics(i, foot_b, q) == kin::IkStatus::kOk) q_post.segment<3>(3 * i) = q;
+  }
+  wbc::WbcInput in;
+  in.state.orientation = e.orientation;
+  in.state.position = e.p;
+  in.state.omega_body = e.omega_body;
+  in.state.v_body = e.R.transpose() * e.v;
+  in.state.q = s.joints.q;
+  in.state.qd = s.joints.qd;
+  for (int i = 0; i < kNumLegs; ++i) in.contact[i] = e.contact[i];
+  in.ref.p = p_ref;
+  in.ref.v = Vec3::Zero();
+  in.ref.yaw = stance_yaw_;
+  in.ref.q_posture = q_post;
+  wbc::WbcOutput w;
+  status_.wbc_status = wbc_.compute(in, w);
+  if (status_.wbc_status == wbc::WbcStatus::kQpFallback) status_.qp_failures++;
+  out = w.cmd;
+  status_.f_world = w.f_world;
+  status_.p_ref = p_ref;
+  status_.v_ref.setZero();
+  last_stance_cmd_ = out;
+}
+
+void JumpController::pushControl(const SensorData& s, ActuatorCommand& out, double t) {
+  const est::EstimatedState& e = estimator_.state();
+  plan::TrajectorySample ref;
+  plan::evaluate(traj_, t, ref);
+  double yaw = 0.0, yaw_rate = 0.0;
+  yawProfile(status_.target.push_yaw, status_.target.takeoff_yaw_rate, traj_.times.T[3], t, yaw, yaw_rate);
+  vmc::VmcInput in;
+  in.body.R = e.R;
+  in.body.p = e.p;
+  in.body.v = e.v;
+  in.body.omega_body = e.omega_body;
+  in.ref.p = ref.p;
+  in.ref.v = ref.v;
+  in.ref.R = rotZ(yaw0_ + yaw);
+  in.ref.omega_body = in.ref.R.transpose() * Vec3(0.0, 0.0, yaw_rate);
+  in.q = s.joints.q;
+  in.qd = s.joints.qd;
+  for (int i = 0; i < kNumLegs; ++i) in.contact[i] = true;
+  vmc::VmcOutput v;
+  status_.vmc_status = vmc_.compute(in, v);
+  if (status_.vmc_status == vmc::VmcStatus::kQpFallback) status_.qp_failures++;
+  for (int j = 0; j < kNumJoints; ++j) {
+    JointCommand& c = out.joint[j];
+    c.q_ref = s.joints.q[j];
+    c.qd_ref = 0.0;
+    c.kp = 0.0;
+    c.kd = 0.0;
+    c.tau_ff = v.tau[j];
+  }
+  status_.f_world = v.f_world;
+  status_.p_ref = ref.p;
+  status_.v_ref = ref.v;
+}
+
+void JumpController::tick(const SensorData& s, ActuatorCommand& out) {
+  ++tick_count_;
+  if (status_.phase == Phase::kSafe) {
+    dampingCommand(out);
+    return;
+  }
+  const SafeReason bad = checkSensors(s);
+  if (bad != SafeReason::kNone) {
+    goSafe(bad, out);
+    return;
+  }
+  estimator_.update(s, status_.scheduled_contact);
+  const double t = s.time;
+  const double tp = t - status_.phase_start;
+  const auto& J = config::kJump;
+  const long wbc_every = long(J.wbc_period_ticks);
+
+  // Phase transitions (time-scheduled).
+  switch (status_.phase) {
+    case Phase::kStand:
+      if (has_pending_) enter(Phase::kPrepare, t);
+      break;
+    case Phase::kPrepare:
+      if (tp >= J.prepare_duration) startPush(t);
+      break;
+    case Phase::kPush:
+      if (tp >= traj_.times.T[3]) {
+        const est::EstimatedState& e = estimator_.state();
+        landing_posture_ = flight::landingPosture(e.R.transpose() * e.v);
+        status_.t_flight = t;
+        enter(Phase::kFlight, t);
+      }
+      break;
+    case Phase::kFlight:
+      if (tp >= J.landing_early * status_.target.flight_time) {
+        status_.t_landing = t;
+        enter(Phase::kLanding, t);
+      }
+      break;
+    case Phase::kLanding:
+      if (tp >= J.landing_duration) {
+        status_.jumps_landed++;
+        status_.t_stand = t;
+        enter(Phase::kStand, t);
+      }
+      break;
+    case Phase::kSafe:
+      break;
+  }
+
+  const bool phase_changed = (status_.phase_start == t);
+  switch (status_.phase) {
+    case Phase::kStand:
+    case Phase::kPrepare:
+    case Phase::kLanding:
+      stanceControl(s, out, phase_changed || tick_count_ % wbc_every == 0);
+      break;
+    case Phase::kPush:
+      pushControl(s, out, t - status_.phase_start);
+      break;
+    case Phase::kFlight:
+      flight::flightCommand(landing_posture_, out);
+      status_.f_world.setZero();
+      break;
+    case Phase::kSafe:
+      dampingCommand(out);
+      return;
+  }
+  if (!clampCommand(out)) goSafe(SafeReason::kBadOutput, out);
+}
+
+}  // namespace omnileap::jump

@@ -1,0 +1,93 @@
+// The jump phase machine: time-scheduled phases
+//
+//   STAND --command--> PREPARE --prepare_duration--> PUSH --T3 of the plan-->
+//   FLIGHT --landing_early * predicted flight time--> LANDING
+//   --landing_duration--> STAND            (any phase --bad input--> SAFE)
+//
+//  PREPARE, LANDING, STAND: whole-body landing QP at 500 Hz + joint PD,
+//                           body over the feet, roll = pitch = 0.
+//  PUSH:    the minimum-jerk plan (solved once at PUSH entry, from the
+//           estimated CoM state to the take-off state of the command),
+//           tracked by the VMC every tick (kp = kd = 0 at the motors,
+//           tau_ff = VMC torque).
+//  FLIGHT:  joint PD to the landing posture.
+//  SAFE:    damping command; left only by reset().
+//
+// One instance is statically allocated by its owner; tick() never allocates.
+#pragma once
+
+#include "control/common/robot_io.hpp"
+#include "control/estimator/state_estimator.hpp"
+#include "control/flight/flight_controller.hpp"
+#include "control/safety/input_guard.hpp"
+#include "control/takeoff/jump_command.hpp"
+#include "control/planner/min_jerk_planner.hpp"
+#include "control/vmc/virtual_model_controller.hpp"
+#include "control/wbc/landing_wbc.hpp"
+
+namespace omnileap::jump {
+
+enum class Phase : uint8_t { kStand = 0, kPrepare, kPush, kFlight, kLanding, kSafe };
+const char* toString(Phase p);
+
+struct ControllerStatus {
+  Phase phase = Phase::kStand;
+  SafeReason safe_reason = SafeReason::kNone;
+  double phase_start = 0.0;        // s, controller time of the current phase's entry
+  TakeoffTarget target;            // of the current / last jump
+  bool command_clamped = false;
+  // Reference the active controller tracks (world frame), for logs and plots.
+  Vec3 p_ref = Vec3::Zero();
+  Vec3 v_ref = Vec3::Zero();
+  Vec12 f_world = Vec12::Zero();   // commanded ground forces (VMC or WBC)
+  bool scheduled_contact[kNumLegs] = {true, true, true, true};
+  vmc::VmcStatus vmc_status = vmc::VmcStatus::kOk;
+  wbc::WbcStatus wbc_status = wbc::WbcStatus::kOk;
+  int qp_failures = 0;             // ticks whose QP fell back
+  int jumps_started = 0;
+  int jumps_landed = 0;
+  // Times of the last jump's phase boundaries (controller time, s).
+  double t_push = 0.0, t_flight = 0.0, t_landing = 0.0, t_stand = 0.0;
+};
+
+class JumpController {
+ public:
+  JumpController();
+  // Start (or restart after SAFE) standing at the robot's current pose; the
+  // estimator puts the body at (x, y) of the world.
+  void reset(const SensorData& s, double x = 0.0, double y = 0.0);
+  // A new jump; accepted only in STAND and when finite. The take-off state is
+  // clamped into Table I's box (reported in status().command_clamped).
+  bool command(const JumpCommand& cmd);
+  // One 1 kHz tick.
+  void tick(const SensorData& s, ActuatorCommand& out);
+
+  const ControllerStatus& status() const { return status_; }
+  const est::EstimatedState& estimate() const { return estimator_.state(); }
+  const plan::MinJerkTrajectory& trajectory() const { return traj_; }
+
+ private:
+  void enter(Phase p, double t);
+  void startPush(double t);
+  void stanceControl(const SensorData& s, ActuatorCommand& out, bool run_wbc);
+  void pushControl(const SensorData& s, ActuatorCommand& out, double t);
+  void goSafe(SafeReason r, ActuatorCommand& out);
+
+  est::StateEstimator estimator_;
+  vmc::VirtualModelController vmc_;
+  wbc::LandingWbc wbc_;
+  plan::MinJerkTrajectory traj_{};
+  flight::LandingPosture landing_posture_;
+  ControllerStatus status_;
+  JumpCommand pending_;
+  bool has_pending_ = false;
+  // Push reference frame: start yaw and the yaw profile.
+  double yaw0_ = 0.0;
+  double stance_yaw_ = 0.0;
+  Vec3 stance_xy_ = Vec3::Zero();
+  bool stance_latched_ = false;
+  ActuatorCommand last_stance_cmd_{};
+  long tick_count_ = 0;
+};
+
+}  // namespace omnileap::jump

@@ -1,0 +1,69 @@
+#include "control/takeoff/jump_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace omnileap::jump {
+
+namespace {
+
+// The largest s such that s * |u| fits inside the box half-widths (hx, hy).
+double alongBox(double ux, double uy, double hx, double hy) {
+  const double ax = std::abs(ux), ay = std::abs(uy);
+  double s = 1e9;
+  if (ax > 1e-12) s = std::min(s, hx / ax);
+  if (ay > 1e-12) s = std::min(s, hy / ay);
+  return s;
+}
+
+double flightTime(double vz) { return 2.0 * vz / config::kRobot.gravity; }
+
+}  // namespace
+
+double reachAlong(double direction_rad, double vz) {
+  const auto& T = config::kTakeoff;
+  const double ux = std::cos(direction_rad), uy = std::sin(direction_rad);
+  const double p_max = alongBox(ux, uy, T.p_max.x, T.p_max.y);
+  const double v_max = alongBox(ux, uy, T.v_max.x, T.v_max.y);
+  return p_max + v_max * flightTime(vz);
+}
+
+TakeoffTarget mapJumpCommand(const JumpCommand& cmd) {
+  TakeoffTarget t;
+  if (!std::isfinite(cmd.direction_rad) || !std::isfinite(cmd.distance_m) || !std::isfinite(cmd.yaw_rad) ||
+      cmd.distance_m < 0.0)
+    return t;
+  const auto& T = config::kTakeoff;
+  const auto& J = config::kJump;
+  const double vz = std::clamp(J.takeoff_vz, T.v_min.z, T.v_max.z);
+  t.flight_time = flightTime(vz);
+  const double ux = std::cos(cmd.direction_rad), uy = std::sin(cmd.direction_rad);
+  const double p_max = alongBox(ux, uy, T.p_max.x, T.p_max.y);
+  const double v_max = alongBox(ux, uy, T.v_max.x, T.v_max.y);
+  t.reach_m = p_max + v_max * t.flight_time;
+  double d = cmd.distance_m;
+  if (d > t.reach_m) {
+    d = t.reach_m;
+    t.clamped = true;
+  }
+  const double a = p_max / t.reach_m;
+  const double p = a * d;
+  const double v = (1.0 - a) * d / t.flight_time;
+  t.dp = Vec3(p * ux, p * uy, std::clamp(J.takeoff_dz, T.p_min.z, T.p_max.z));
+  t.v = Vec3(v * ux, v * uy, vz);
+  t.a = Vec3(0.0, 0.0, std::clamp(J.takeoff_az, T.a_min.z, T.a_max.z));
+  // Yaw: the same split between the push and the flight.
+  t.max_yaw = J.max_push_yaw + J.max_takeoff_yaw_rate * t.flight_time;
+  double yaw = cmd.yaw_rad;
+  if (std::abs(yaw) > t.max_yaw) {
+    yaw = std::copysign(t.max_yaw, yaw);
+    t.clamped = true;
+  }
+  const double ay = J.max_push_yaw / t.max_yaw;
+  t.push_yaw = ay * yaw;
+  t.takeoff_yaw_rate = (1.0 - ay) * yaw / t.flight_time;
+  t.valid = true;
+  return t;
+}
+
+}  // namespace omnileap::jump

@@ -1,0 +1,44 @@
+// An omnidirectional jump command (direction, distance, optional yaw) and its
+// mapping into the take-off state of Table I.
+//
+// The landing displacement of a jump is the push displacement plus the
+// ballistic flight: d = |p_xy| + |v_xy| t_f along the direction u, with
+// t_f = 2 v_z / g (take-off and touch-down at the same body height). Table
+// I's box limits p_xy and v_xy per axis, so along u the push can move at most
+// p_max(u) = min(0.15 / |u_x|, 0.10 / |u_y|) and the take-off speed is at most
+// v_max(u) = min(0.30 / |u_x|, 0.16 / |u_y|). The command is split in the
+// ratio of those maxima (p = a d, |v| t_f = (1 - a) d, a = p_max / reach), so
+// both stay inside the box for every reachable d; a longer command is clamped
+// to the reach and flagged. Yaw is split the same way between the push and a
+// take-off yaw rate carried through the flight.
+#pragma once
+
+#include "control/common/types.hpp"
+
+namespace omnileap::jump {
+
+struct JumpCommand {
+  double direction_rad = 0.0;  // 0 = forward (+x), pi/2 = left (+y), body frame at the start
+  double distance_m = 0.0;     // horizontal landing displacement
+  double yaw_rad = 0.0;        // body yaw change at landing
+};
+
+struct TakeoffTarget {
+  Vec3 dp = Vec3::Zero();      // push displacement (body frame at the start), m
+  Vec3 v = Vec3::Zero();       // take-off velocity (body frame at the start), m/s
+  Vec3 a = Vec3::Zero();       // take-off acceleration, m/s^2
+  double push_yaw = 0.0;       // rad turned during the push
+  double takeoff_yaw_rate = 0.0;  // rad/s at take-off
+  double flight_time = 0.0;    // predicted, s
+  double reach_m = 0.0;        // furthest landing distance in this direction
+  double max_yaw = 0.0;        // furthest yaw
+  bool clamped = false;        // distance or yaw had to be reduced
+  bool valid = false;          // false for NaN/Inf or negative distance
+};
+
+// Furthest landing distance along a direction with the given take-off v_z.
+double reachAlong(double direction_rad, double takeoff_vz);
+
+TakeoffTarget mapJumpCommand(const JumpCommand& cmd);
+
+}  // namespace omnileap::jump
