@@ -1,0 +1,49 @@
+// One Mini Cheetah actuator as the simulator sees it (hil/sim/README.md).
+//
+//   1. the motor controller's PD (Ben Katz firmware):
+//        tau_cmd = kp (q_ref - q) + kd (qd_ref - qd) + tau_ff
+//   2. the firmware torque limit |tau_cmd| <= limits.tau_max (17/17/26 N m);
+//   3. the torque-speed limit of a 3-phase motor on the battery (the model
+//      of Cheetah-Software's sim): current i = tau_m / (1.5 KT), back-EMF
+//      e = 2 KT GR qd, terminal voltage V = i R + e clamped to +-V_batt,
+//      motor torque 1.5 KT (V - e) / R clamped to +-motor_tau_max, times GR;
+//   4. joint friction downstream of the motor (not seen by its current
+//      sensor): -damping qd - dry tanh(qd / v_eps).
+// The torque the actuator reports is the output of 3 (what its current
+// sensor measures); the joint receives 3 + 4.
+#pragma once
+
+#include "control/common/robot_io.hpp"
+
+namespace omnileap::hil {
+
+struct ActuatorParams {
+  double gear_ratio = 1.0;
+  double motor_kt = 0.05;        // N m / A
+  double resistance = 0.173;     // ohm
+  double battery_voltage = 24;   // V
+  double motor_tau_max = 3.0;    // N m at the motor
+  double tau_max = 17.0;         // N m at the joint (firmware clamp)
+  double damping = 0.01;         // N m s / rad
+  double dry_friction = 0.2;     // N m
+  double dry_friction_velocity = 0.1;  // rad/s, smoothing of the sign
+  bool voltage_limit = true;     // step 3 on/off
+};
+
+// Joint j (0..11) of the build's robot, friction smoothing from kSim.
+ActuatorParams actuatorParamsForJoint(int joint);
+
+// Step 1.
+inline double pdTorque(const JointCommand& c, double q, double qd) {
+  return c.kp * (c.q_ref - q) + c.kd * (c.qd_ref - qd) + c.tau_ff;
+}
+// Steps 2 and 3: the torque the motor delivers at joint speed qd when asked
+// for tau_cmd (joint side).
+double motorOutputTorque(const ActuatorParams& a, double tau_cmd, double qd);
+// The largest |torque| available at joint speed qd in the direction `sign`
+// (+1 or -1), i.e. motorOutputTorque(a, sign * huge, qd).
+double availableTorque(const ActuatorParams& a, double sign, double qd);
+// Step 4 (always opposes qd; 0 at qd = 0).
+double jointFriction(const ActuatorParams& a, double qd);
+
+}  // namespace omnileap::hil

@@ -1,0 +1,241 @@
+#include "hil/sim/robot_simulator.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+
+#include "hil/model/articulated_body.hpp"
+
+namespace omnileap::hil {
+
+namespace {
+
+bool commandFinite(const JointCommand& c) {
+  return std::isfinite(c.q_ref) && std::isfinite(c.qd_ref) && std::isfinite(c.kp) && std::isfinite(c.kd) &&
+         std::isfinite(c.tau_ff);
+}
+
+// Knee joint in the body frame and its Jacobian w.r.t. (abad, hip, knee):
+// the hip joint sits at (0, side * abad_link, 0) from the abad joint, the
+// knee at hip_link below it along the thigh; the knee angle does not move it.
+void kneePositionAndJacobian(const kin::LegParams& lp, const Vec3& q, Vec3& p_b, Mat3& J) {
+  const auto& g = config::kRobot.leg;
+  const double s0 = std::sin(q[0]), c0 = std::cos(q[0]);
+  const double sh = std::sin(q[1]), ch = std::cos(q[1]);
+  const double ux = g.hip_link * sh, uy = lp.side * g.abad_link, uz = -g.hip_link * ch;
+  const Vec3 r(ux, c0 * uy - s0 * uz, s0 * uy + c0 * uz);  // Rx(q_abad) u
+  p_b = lp.abad_location + r;
+  const double dx = g.hip_link * ch, dz = g.hip_link * sh;  // d u / d q_hip = (dx, 0, dz)
+  J << 0.0, dx, 0.0,            //
+      -r.z(), -s0 * dz, 0.0,    //
+      r.y(), c0 * dz, 0.0;
+}
+
+}  // namespace
+
+RobotSimulator::RobotSimulator(const SimConfig& cfg) : cfg_(cfg), imu_model_(cfg.imu) {
+  law_ = config::SimContactParams{cfg_.normal_stiffness, cfg_.normal_damping, cfg_.tangential_stiffness,
+                                  cfg_.tangential_damping, cfg_.mu};
+  if (!(cfg_.physics_dt > 0.0)) cfg_.physics_dt = config::kSim.physics_dt;
+  if (cfg_.actuator_substeps < 1) cfg_.actuator_substeps = 1;
+  for (int leg = 0; leg < kNumLegs; ++leg) legs_[leg] = kin::legParams(leg);
+  for (int j = 0; j < kNumJoints; ++j) {
+    act_[j] = actuatorParamsForJoint(j);
+    act_[j].dry_friction_velocity = cfg_.dry_friction_velocity;
+    act_[j].voltage_limit = cfg_.voltage_limit;
+  }
+  // Corners of the trunk box: length 2 * abad x, width 2 * abad y, height 0.10
+  // (Cheetah-Software's body box), centred on the body origin.
+  const auto& a = config::kRobot.leg.abad_location;
+  const double hz = 0.05;
+  int k = 0;
+  for (double sx : {1.0, -1.0})
+    for (double sy : {1.0, -1.0})
+      for (double sz : {1.0, -1.0}) trunk_points_[k++] = Vec3(sx * a.x, sy * a.y, sz * hz);
+  reset(dyn::RobotState{});
+}
+
+void RobotSimulator::reset(const dyn::RobotState& s) {
+  state_ = s;
+  state_.orientation.normalize();
+  time_ = 0.0;
+  diverged_ = !(state_.q.allFinite() && state_.qd.allFinite() && state_.position.allFinite() &&
+                state_.v_body.allFinite() && state_.omega_body.allFinite() && state_.orientation.coeffs().allFinite());
+  for (auto& c : foot_state_) c = ContactPointState{};
+  for (auto& c : trunk_state_) c = ContactPointState{};
+  for (auto& c : knee_state_) c = ContactPointState{};
+  report_ = ContactReport{};
+  report_.min_friction_margin = std::numeric_limits<double>::infinity();
+  tau_measured_.setZero();
+  tau_applied_.setZero();
+  accel_world_.setZero();
+  imu_model_.reset();
+  imu_ = imu_model_.sample(state_.orientation, state_.omega_body, accel_world_);
+}
+
+void RobotSimulator::resetStanding(double yaw) {
+  dyn::RobotState s;
+  s.orientation = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ()));
+  for (int leg = 0; leg < kNumLegs; ++leg)
+    for (int i = 0; i < kJointsPerLeg; ++i) s.q[3 * leg + i] = config::kStandJoint[i];
+  double lowest = 0.0;
+  for (int leg = 0; leg < kNumLegs; ++leg)
+    lowest = std::fmin(lowest, kin::footInBody(leg, s.q.segment<3>(3 * leg)).z());
+  // Start at the static depth of a quarter of the weight per foot, so the
+  // settling below only has to take up the joints' sag.
+  const double depth = cfg_.contacts_enabled
+                           ? config::kSrb.mass * config::kRobot.gravity / (4.0 * cfg_.normal_stiffness)
+                           : 0.0;
+  s.position = Vec3(0.0, 0.0, -lowest + config::kRobot.leg.foot_radius - depth);
+  reset(s);
+  ActuatorCommand hold;
+  for (int j = 0; j < kNumJoints; ++j) {
+    hold.joint[j].q_ref = config::kStandJoint[j % kJointsPerLeg];
+    hold.joint[j].kp = cfg_.stand_kp;
+    hold.joint[j].kd = cfg_.stand_kd;
+  }
+  const int n = static_cast<int>(std::lround(cfg_.stand_settle_time / 1e-3));
+  for (int i = 0; i < n; ++i) step(hold, 1e-3);
+  time_ = 0.0;
+  report_.body_contact_since_reset = report_.body_contact;
+  imu_model_.reset();
+  imu_ = imu_model_.sample(state_.orientation, state_.omega_body, accel_world_);
+}
+
+void RobotSimulator::step(const ActuatorCommand& cmd, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) return;
+  report_.body_contact = false;
+  if (!diverged_) {
+    const int n = std::max(1, static_cast<int>(std::lround(dt / cfg_.physics_dt)));
+    const double h = dt / n;
+    for (int i = 0; i < n; ++i) physicsStep(cmd, h);
+    diverged_ = !(state_.qd.allFinite() && state_.v_body.allFinite() && state_.omega_body.allFinite() &&
+                  state_.position.allFinite());
+  }
+  time_ += dt;
+  report_.body_contact_since_reset = report_.body_contact_since_reset || report_.body_contact;
+  imu_ = imu_model_.sample(state_.orientation, state_.omega_body, accel_world_);
+}
+
+void RobotSimulator::computeActuators(const ActuatorCommand& cmd, double h) {
+  // The motor's PD runs far faster than the physics step: evaluate it at
+  // actuator_substeps instants of the step along the joint's motion
+  // q + qd t (the velocity is held inside one step) and apply the mean, so
+  // saturation and the back-EMF limit act per sub-step.
+  const int ns = cfg_.actuator_substeps;
+  const double dts = h / ns;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const JointCommand c = commandFinite(cmd.joint[j]) ? cmd.joint[j] : JointCommand{};
+    const double q = state_.q[j], qd = state_.qd[j];
+    double sum = 0.0;
+    for (int k = 0; k < ns; ++k) sum += motorOutputTorque(act_[j], pdTorque(c, q + qd * (k * dts), qd), qd);
+    tau_measured_[j] = sum / ns;
+    tau_applied_[j] = tau_measured_[j] + (cfg_.joint_friction ? jointFriction(act_[j], qd) : 0.0);
+  }
+}
+
+void RobotSimulator::addPointForce(const Vec3& p_b, const Vec3& f_world, const Mat3& R, int leg,
+                                   const Mat3& J_leg, dyn::VecV& gen) const {
+  const Vec3 f_b = R.transpose() * f_world;
+  gen.segment<3>(0) += p_b.cross(f_b);
+  gen.segment<3>(3) += f_b;
+  if (leg >= 0) gen.segment<3>(6 + 3 * leg) += J_leg.transpose() * f_b;
+}
+
+void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
+  const Mat3 R = state_.orientation.toRotationMatrix();
+  const Vec3& w = state_.omega_body;
+  Vec3 foot_force[kNumLegs];
+  dyn::VecV body_gen = dyn::VecV::Zero();
+  bool body_forces = false;
+  double margin = std::numeric_limits<double>::infinity();
+  report_.body_force_world.setZero();
+  report_.body_points_in_contact = 0;
+
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    foot_force[leg].setZero();
+    report_.foot_in_contact[leg] = false;
+    report_.foot_sliding[leg] = false;
+  }
+  if (cfg_.contacts_enabled) {
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const Vec3 q3 = state_.q.segment<3>(3 * leg), qd3 = state_.qd.segment<3>(3 * leg);
+      Vec3 p_leg;
+      Mat3 J;
+      kin::footPositionAndJacobian(legs_[leg], q3, p_leg, J);
+      const Vec3 p_b = legs_[leg].abad_location + p_leg;
+      const Vec3 v_b = state_.v_body + w.cross(p_b) + J * qd3;
+      const ContactResult c = groundContact(law_, state_.position + R * p_b, R * v_b,
+                                            config::kRobot.leg.foot_radius, foot_state_[leg]);
+      foot_force[leg] = c.force;
+      report_.foot_in_contact[leg] = c.in_contact;
+      report_.foot_sliding[leg] = c.sliding;
+      if (c.in_contact) margin = std::fmin(margin, c.friction_margin);
+    }
+    const Mat3 J0 = Mat3::Zero();
+    for (int k = 0; k < kNumTrunkPoints; ++k) {
+      const Vec3& p_b = trunk_points_[k];
+      const Vec3 p_w = state_.position + R * p_b;
+      if (p_w.z() > 0.0 && !trunk_state_[k].in_contact) continue;  // the common case: far above
+      const ContactResult c = groundContact(law_, p_w, R * (state_.v_body + w.cross(p_b)), 0.0, trunk_state_[k]);
+      if (!c.in_contact) continue;
+      ++report_.body_points_in_contact;
+      report_.body_force_world += c.force;
+      if (cfg_.body_contact_forces) {
+        addPointForce(p_b, c.force, R, -1, J0, body_gen);
+        body_forces = true;
+      }
+    }
+    if (cfg_.knee_contacts) {
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        const Vec3 q3 = state_.q.segment<3>(3 * leg), qd3 = state_.qd.segment<3>(3 * leg);
+        Vec3 p_b;
+        Mat3 J;
+        kneePositionAndJacobian(legs_[leg], q3, p_b, J);
+        const Vec3 p_w = state_.position + R * p_b;
+        if (p_w.z() > cfg_.knee_radius && !knee_state_[leg].in_contact) continue;
+        const Vec3 v_w = R * (state_.v_body + w.cross(p_b) + J * qd3);
+        const ContactResult c = groundContact(law_, p_w, v_w, cfg_.knee_radius, knee_state_[leg]);
+        if (!c.in_contact) continue;
+        ++report_.body_points_in_contact;
+        report_.body_force_world += c.force;
+        if (cfg_.body_contact_forces) {
+          addPointForce(p_b, c.force, R, leg, J, body_gen);
+          body_forces = true;
+        }
+      }
+    }
+  }
+  for (int leg = 0; leg < kNumLegs; ++leg) report_.foot_force_world[leg] = foot_force[leg];
+  report_.min_friction_margin = margin;
+  if (report_.body_points_in_contact > 0) report_.body_contact = true;
+
+  computeActuators(cmd, h);
+
+  dyn::VecV vdot;
+  forwardDynamics(model_, state_, tau_applied_, foot_force, vdot);
+  if (body_forces) {
+    // ABA only takes foot forces; a fallen robot's trunk/knee forces go in
+    // through the mass matrix (vdot is linear in the generalized force).
+    // This costs a CRBA + 18x18 LDLT, but only while the body touches.
+    dyn::MatV H;
+    model_.massMatrix(state_, H);
+    vdot += H.ldlt().solve(body_gen);
+  }
+  // Classical acceleration of the body origin (the IMU) in the world frame.
+  accel_world_ = R * (vdot.segment<3>(3) + w.cross(state_.v_body));
+  integrate(state_, vdot, h);
+}
+
+SensorData RobotSimulator::sensors() const {
+  SensorData d;
+  d.time = time_;
+  d.joints.q = state_.q;
+  d.joints.qd = state_.qd;
+  d.joints.tau = tau_measured_;
+  d.imu = imu_;
+  return d;
+}
+
+}  // namespace omnileap::hil

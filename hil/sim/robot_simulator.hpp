@@ -1,0 +1,119 @@
+// The built-in model of the robot: the articulated-body dynamics of
+// hil/model driven by the actuator model, pushed by the ground contact and
+// read out through a synthetic IMU and the joint sensors (hil/sim/README.md).
+//
+// One step(cmd, dt) (normally dt = 1 ms, one CAN bus cycle) holds the
+// command and runs round(dt / physics_dt) physics steps; each physics step
+//   1. evaluates the ground contact of the 4 feet, the 8 corners of the
+//      trunk box and the 4 knees (contact_model.hpp),
+//   2. runs every actuator's PD actuator_substeps times along the joint's
+//      motion inside the step and applies the mean (actuator_model.hpp),
+//   3. solves the forward dynamics (ABA) and integrates with semi-implicit
+//      Euler (hil/model/articulated_body.hpp).
+// No heap, no exceptions; same inputs give bit-identical outputs.
+#pragma once
+
+#include "control/common/robot_io.hpp"
+#include "control/dynamics/robot_model.hpp"
+#include "control/kinematics/leg_kinematics.hpp"
+#include "hil/sim/actuator_model.hpp"
+#include "hil/sim/contact_model.hpp"
+#include "hil/sim/imu_model.hpp"
+
+namespace omnileap::hil {
+
+struct SimConfig {
+  double physics_dt = config::kSim.physics_dt;          // s
+  int actuator_substeps = config::kSim.actuator_substeps;
+  // Ground contact (sim_params.hpp).
+  double mu = config::kSim.contact.mu;
+  double normal_stiffness = config::kSim.contact.normal_stiffness;
+  double normal_damping = config::kSim.contact.normal_damping;
+  double tangential_stiffness = config::kSim.contact.tangential_stiffness;
+  double tangential_damping = config::kSim.contact.tangential_damping;
+  bool contacts_enabled = true;        // false: no ground at all (free flight)
+  bool body_contact_forces = true;     // trunk/knee points push back (else only detected)
+  bool knee_contacts = config::kSim.knee_contacts;
+  double knee_radius = config::kSim.knee_radius;
+  // Actuators.
+  bool joint_friction = true;          // damping + dry friction of kRobot.actuator
+  bool voltage_limit = true;           // battery torque-speed limit
+  double dry_friction_velocity = config::kSim.dry_friction_velocity;
+  // resetStanding().
+  double stand_kp = config::kSim.stand_kp;
+  double stand_kd = config::kSim.stand_kd;
+  double stand_settle_time = config::kSim.stand_settle_time;
+  config::SimImuParams imu = config::kSim.imu;
+};
+
+inline constexpr int kNumTrunkPoints = 8;
+
+struct ContactReport {
+  // Of the last physics step of the last step().
+  Vec3 foot_force_world[kNumLegs] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  bool foot_in_contact[kNumLegs] = {false, false, false, false};
+  bool foot_sliding[kNumLegs] = {false, false, false, false};
+  Vec3 body_force_world = Vec3::Zero();  // sum over trunk corners and knees
+  int body_points_in_contact = 0;
+  // Min over the feet in contact of mu fn - |ft| (N); +inf without contact.
+  double min_friction_margin = 0.0;
+  // A trunk corner or a knee was below the ground during the last step():
+  // a fall. The latch stays set until the next reset.
+  bool body_contact = false;
+  bool body_contact_since_reset = false;
+};
+
+class RobotSimulator {
+ public:
+  explicit RobotSimulator(const SimConfig& cfg = SimConfig{});
+
+  void reset(const dyn::RobotState& s);   // place the robot; time = 0
+  // Standing posture (0, -0.8, 1.6), feet on the ground, then settled for
+  // cfg.stand_settle_time under a joint PD (stand_kp, stand_kd); time = 0.
+  void resetStanding(double yaw = 0.0);
+  // Advance dt (normally 1 ms) under a held command. A joint command with
+  // a non-finite field is treated as all-zero (motor off) for that joint.
+  void step(const ActuatorCommand& cmd, double dt);
+
+  SensorData sensors() const;                       // joint q, qd, measured tau; IMU
+  const dyn::RobotState& truth() const { return state_; }  // for logging/scoring only
+  const ContactReport& contacts() const { return report_; }
+  double time() const { return time_; }
+  const SimConfig& config() const { return cfg_; }
+  const dyn::RobotModel& model() const { return model_; }
+  // Joint torque applied in the last physics step (motor output + friction).
+  const Vec12& appliedJointTorque() const { return tau_applied_; }
+  // True once the state stopped being finite (the integration blew up);
+  // from then on step() only advances the time.
+  bool diverged() const { return diverged_; }
+
+ private:
+  void physicsStep(const ActuatorCommand& cmd, double h);
+  void computeActuators(const ActuatorCommand& cmd, double h);
+  // Adds the generalized force of a world-frame force f at body point p_b
+  // (moving with leg `leg`'s abad/hip by Jacobian J_leg, or leg < 0: trunk).
+  void addPointForce(const Vec3& p_b, const Vec3& f_world, const Mat3& R, int leg, const Mat3& J_leg,
+                     dyn::VecV& gen) const;
+
+  SimConfig cfg_;
+  config::SimContactParams law_;
+  dyn::RobotModel model_;
+  kin::LegParams legs_[kNumLegs];
+  ActuatorParams act_[kNumJoints];
+  Vec3 trunk_points_[kNumTrunkPoints];
+
+  dyn::RobotState state_;
+  double time_ = 0.0;
+  bool diverged_ = false;
+  ContactPointState foot_state_[kNumLegs];
+  ContactPointState trunk_state_[kNumTrunkPoints];
+  ContactPointState knee_state_[kNumLegs];
+  ContactReport report_;
+  Vec12 tau_measured_ = Vec12::Zero();
+  Vec12 tau_applied_ = Vec12::Zero();
+  Vec3 accel_world_ = Vec3::Zero();
+  ImuModel imu_model_;
+  ImuSample imu_;
+};
+
+}  // namespace omnileap::hil
