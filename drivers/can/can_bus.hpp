@@ -146,4 +146,15 @@ inline WaitTime waitTime(int64_t now_ns, int64_t deadline_ns) {
   return {d / 1000000000LL, d % 1000000000LL};
 }
 
+// Waits until fd is readable or the time in `remaining` has passed, in the
+// kernel's ppoll, which (unlike glibc's wrapper) writes the time left back
+// into `remaining`; so a caller can wait again for the rest of the same
+// deadline without reading a clock. Retries on EINTR. Returns the revents
+// (0 on timeout), or -errno on failure.
+int waitReadable(int fd, WaitTime& remaining);
+
+// "EAFNOSUPPORT", "ENODEV", ... for the codes the buses report; "errno N" otherwise
+// (thread-unsafe static buffer only for unknown codes).
+const char* errnoName(int e);
+
 }  // namespace omnileap::can
