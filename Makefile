@@ -86,7 +86,7 @@ define MODULE_RULES
 $(call lib_path,$(1),$(2)): $(call module_objs,$(1),$(2))
 	@mkdir -p $$(@D)
 	@rm -f $$@
-	ar rcs $$@ $$^
+	$(Q)ar rcs $$@ $$^
 endef
 $(foreach m,$(MODULES),$(foreach x,release check,$(eval $(call MODULE_RULES,$(m),$(x)))))
 
@@ -95,12 +95,16 @@ $(foreach m,$(MODULES),$(foreach x,release check,$(eval $(call MODULE_RULES,$(m)
 libs_of = $(foreach m,$(filter $(MODULES),$(shell cat $(1)/LIBS 2>/dev/null)),$(call lib_path,$(m),$(2)))
 
 # ------------------------------------------------------------- compile ----
+# V=1 shows the full command lines.
+Q := $(if $(V),,@)
 $(OBJROOT)/release/%.o: %.cpp | $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	$(CXX) $(call flags_for,$<,$@) -c $< -o $@
+	@$(if $(Q),echo "  CXX  $< [$(CONFIG) release]")
+	$(Q)$(CXX) $(call flags_for,$<,$@) -c $< -o $@
 $(OBJROOT)/check/%.o: %.cpp | $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	$(CXX) $(call flags_for,$<,$@) -c $< -o $@
+	@$(if $(Q),echo "  CXX  $< [$(CONFIG) check]")
+	$(Q)$(CXX) $(call flags_for,$<,$@) -c $< -o $@
 
 # Binaries of build/bin belong to one CONFIG at a time: relink when it changes.
 CONFIG_STAMP := $(BIN)/.config
@@ -115,7 +119,8 @@ TOOLS := $(foreach d,$(TOOL_DIRS),$(BIN)/$(notdir $(d)))
 define TOOL_RULES
 $(BIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/release/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),release) $(CONFIG_STAMP)
 	@mkdir -p $$(@D)
-	$(CXX) $(RELEASE_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON) $$(TOOL_LDLIBS_$(notdir $(1)))
+	@$(if $(Q),echo "  LD   $$@")
+	$(Q)$(CXX) $(RELEASE_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON) $$(TOOL_LDLIBS_$(notdir $(1)))
 endef
 $(foreach d,$(TOOL_DIRS),$(eval $(call TOOL_RULES,$(d))))
 
@@ -128,7 +133,8 @@ TESTS := $(foreach d,$(TEST_DIRS),$(TESTBIN)/$(notdir $(d)))
 define TEST_RULES
 $(TESTBIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/check/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),check)
 	@mkdir -p $$(@D)
-	$(CXX) $(CHECK_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group \
+	@$(if $(Q),echo "  LD   $$@")
+	$(Q)$(CXX) $(CHECK_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group \
 	  $$(if $$(filter own-main,$$(shell cat $(1)/LIBS 2>/dev/null)),-lgtest,-lgtest_main -lgtest) $(LDLIBS_COMMON)
 endef
 $(foreach d,$(TEST_DIRS),$(eval $(call TEST_RULES,$(d))))
@@ -139,7 +145,8 @@ BENCHES := $(foreach d,$(BENCH_DIRS),$(BENCHBIN)/$(notdir $(d)))
 define BENCH_RULES
 $(BENCHBIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/release/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),release)
 	@mkdir -p $$(@D)
-	$(CXX) $(RELEASE_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON)
+	@$(if $(Q),echo "  LD   $$@")
+	$(Q)$(CXX) $(RELEASE_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON)
 endef
 $(foreach d,$(BENCH_DIRS),$(eval $(call BENCH_RULES,$(d))))
 
