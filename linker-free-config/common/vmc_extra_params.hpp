@@ -1,9 +1,28 @@
 // Parameters of the vmc_extra module (types and Mini Cheetah defaults), in
 // namespace omnileap::config. Owned by that module; see module_params.hpp.
+//
+// These are the virtual model controller's numbers that Table I does not give
+// (Table I itself is config::kVmc): input sanity limits and QP tolerances.
 #pragma once
 
 #include "common/config_types.hpp"
 
 namespace omnileap::config {
+
+struct VmcExtraParams {
+  // Max |(R^T R - I)_ij| for the body and reference attitudes. Anything larger
+  // is not a rotation (e.g. an unnormalised quaternion): the tick is rejected
+  // with VmcStatus::kBadInput rather than tracking a meaningless error.
+  double rotation_tolerance;
+  // Max violation (N) of a friction-pyramid or normal-force row that a QP
+  // answer may show before it is treated as a failed solve (fallback). A
+  // correct active-set answer is ~1e-12 off; the accepted answer is then
+  // clipped exactly into the cone.
+  double qp_feasibility_tolerance;
+  // Iteration bound given to the QP solver (0: the solver's default).
+  int qp_max_iterations;
+};
+
+inline constexpr VmcExtraParams kVmcExtra{1e-3, 1e-6, 0};
 
 }  // namespace omnileap::config
