@@ -132,7 +132,7 @@ class CanBus {
 
   BusCounters counters_;
   BusState state_ = BusState::kStopped;
-  char last_error_[192];
+  char last_error_[256];
 };
 
 // Nanoseconds from now_ns to deadline_ns as a ppoll timeout (never negative).

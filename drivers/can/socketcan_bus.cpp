@@ -48,7 +48,7 @@ Status SocketCanBus::open() {
     const int e = errno;
     if (e == EAFNOSUPPORT || e == EPROTONOSUPPORT) {
       setError("%s: socket(PF_CAN, SOCK_RAW, CAN_RAW) failed: %s (%s): this kernel has no SocketCAN "
-               "(load the can and can_raw modules, or run the vcan tests in the VM: tests/vm)",
+               "(modprobe can_raw; or run the vcan tests in the VM: tests/vm)",
                ifname_, errnoName(e), std::strerror(e));
       return Status::kNotSupported;
     }
