@@ -82,6 +82,7 @@ class RobotModel {
   const spatial::RigidInertia& baseInertia() const { return base_; }  // trunk + abad rotors, body frame
   Vec3 footOffset(int leg) const { return foot_offset_[leg]; }  // foot point in the knee-link frame
   double gravity() const { return gravity_; }
+  void setGravity(double g) { gravity_ = g; }  // magnitude along -z_world (tests: 0 for free flight)
   // Joint motion subspace of link k in its own frame: [axis; 0].
   Vec6 motionSubspace(int k) const;
   // Joint transform link <- parent at joint angle q.
