@@ -47,6 +47,18 @@ JointCommand ActuatorBusMap::toMotor(int joint, const JointCommand& c) const {
   return o;
 }
 
+JointCommand ActuatorBusMap::toJointCommand(int joint, const JointCommand& c) const {
+  const JointCanMap& m = map_.joint[joint];
+  const double r = m.extra_ratio;
+  JointCommand o;
+  o.q_ref = m.direction * c.q_ref / r + m.offset;
+  o.qd_ref = m.direction * c.qd_ref / r;
+  o.kp = c.kp * r * r;
+  o.kd = c.kd * r * r;
+  o.tau_ff = m.direction * c.tau_ff * r;
+  return o;
+}
+
 void ActuatorBusMap::toJoint(int joint, const MotorReply& rep, double& q, double& qd, double& tau) const {
   const JointCanMap& m = map_.joint[joint];
   q = m.direction * rep.position / m.extra_ratio + m.offset;

@@ -52,6 +52,8 @@ class ActuatorBusMap {
 
   // Joint-space command of one joint -> its motor-space command.
   JointCommand toMotor(int joint, const JointCommand& c) const;
+  // Inverse of toMotor (log decoders, the HIL model's motor side).
+  JointCommand toJointCommand(int joint, const JointCommand& motor) const;
   // Motor reply -> joint-space q, qd, tau of that joint.
   void toJoint(int joint, const MotorReply& r, double& q, double& qd, double& tau) const;
 

@@ -258,6 +258,13 @@ TEST(BusMap, JointToMotorWithDirectionOffsetRatio) {
   // p -1 -> 30146 = 0x75C2; v -2 -> 1984 = 0x7C0; kp 10: 81.9 -> 81 = 0x051;
   // kd 0.5 -> 409 = 0x199; t -3: 15*4095/36 = 1706.25 -> 1706 = 0x6AA.
   expectBytes(frames[4].frame, {0x75, 0xC2, 0x7C, 0x00, 0x51, 0x19, 0x96, 0xAA});
+  // Inverse mapping gives the joint command back (exact up to rounding).
+  const JointCommand back = map.toJointCommand(4, map.toMotor(4, cmd.joint[4]));
+  EXPECT_NEAR(back.q_ref, 0.8, 1e-12);
+  EXPECT_NEAR(back.qd_ref, 1.0, 1e-12);
+  EXPECT_NEAR(back.kp, 40.0, 1e-12);
+  EXPECT_NEAR(back.kd, 2.0, 1e-12);
+  EXPECT_NEAR(back.tau_ff, 6.0, 1e-12);
   for (int j = 0; j < kNumJoints; ++j) {
     EXPECT_EQ(frames[j].bus, j / 3);
     EXPECT_EQ(frames[j].frame.id, unsigned(j % 3 + 1));
