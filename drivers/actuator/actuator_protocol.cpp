@@ -6,6 +6,8 @@ namespace omnileap::actuator {
 
 namespace {
 
+constexpr double kCodeNudge = 1e-6;  // in codes
+
 constexpr uint32_t maxCode(int bits) { return (1u << bits) - 1u; }
 
 bool finite(const JointCommand& c) {
@@ -22,11 +24,16 @@ uint32_t floatToUint(double x, double lo, double hi, int bits) {
   if (x < lo) x = lo;
   if (x > hi) x = hi;
   const double steps = double(maxCode(bits));
-  // Same order of operations as the firmware: (x - min) * steps / span.
-  const double scaled = (x - lo) * steps / (hi - lo);
+  // Same order of operations as the firmware: (x - min) * steps / span,
+  // then truncation as in float_to_uint's (int) cast. The 1e-6-code nudge
+  // only matters within a millionth of a step below a code boundary: it makes
+  // encode(decode(code)) == code for every code (pure truncation loses one
+  // code for ~8 % of the 16-bit positions, because code * span / steps * steps
+  // / span comes back as code - 1e-12).
+  const double scaled = (x - lo) * steps / (hi - lo) + kCodeNudge;
   if (!(scaled > 0.0)) return 0;  // also catches span == 0 (NaN)
   if (scaled >= steps) return maxCode(bits);
-  return uint32_t(scaled);  // truncation, as in float_to_uint's (int) cast
+  return uint32_t(scaled);
 }
 
 double uintToFloat(uint32_t code, double lo, double hi, int bits) {

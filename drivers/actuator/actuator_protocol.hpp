@@ -7,6 +7,8 @@
 // over [min, max] with 2^bits - 1 steps, and the encoder TRUNCATES
 // ((x - min) * steps / span, then integer cast), so a value is decoded at
 // or below itself, within one step. Inputs are clamped to [min, max] first.
+// One deviation: 1e-6 of a code is added before truncating so that
+// re-encoding a decoded value always gives the same code back.
 #pragma once
 
 #include <cstdint>

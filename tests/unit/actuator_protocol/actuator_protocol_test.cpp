@@ -44,6 +44,21 @@ TEST(Quantisation, TruncatesLikeFirmware) {
   EXPECT_DOUBLE_EQ(quantStep(-12.5, 12.5, 16), 25.0 / 65535.0);
 }
 
+TEST(Quantisation, ReencodingADecodedValueGivesTheSameCode) {
+  // Every code of every field: decode then encode is the identity (pure
+  // float truncation would lose one code for thousands of 16-bit positions).
+  struct Field {
+    double lo, hi;
+    int bits;
+  };
+  const Field fields[] = {{kP.p_min, kP.p_max, 16}, {kP.v_min, kP.v_max, 12},  {kP.kp_min, kP.kp_max, 12},
+                          {kP.kd_min, kP.kd_max, 12}, {kP.t_min, kP.t_max, 12}, {kP.vbus_min, kP.vbus_max, 8},
+                          {-45.0, 45.0, 12},          {-24.0, 24.0, 12}};
+  for (const Field& f : fields)
+    for (uint32_t c = 0; c < (1u << f.bits); ++c)
+      ASSERT_EQ(floatToUint(uintToFloat(c, f.lo, f.hi, f.bits), f.lo, f.hi, f.bits), c) << f.lo << " " << f.hi;
+}
+
 TEST(Command, ZeroCommandBytesByHand) {
   can::CanFrame f;
   EXPECT_EQ(encodeCommand(JointCommand{}, kP, 1, f), kEncodeOk);
@@ -91,18 +106,18 @@ TEST(Command, RoundTripWithinOneStepOverWholeRange) {
     JointCommand d;
     ASSERT_TRUE(decodeCommand(f, kP, d)) << k;
     if (flags & kEncodeAvoidedSpecial) continue;  // checked in its own test
-    const double eps = 1e-9;
-    // Truncation: decoded value is at or below the input, by less than one step.
-    EXPECT_LE(d.q_ref, c.q_ref + eps);
-    EXPECT_LT(c.q_ref - d.q_ref, sp + eps);
-    EXPECT_LE(d.qd_ref, c.qd_ref + eps);
-    EXPECT_LT(c.qd_ref - d.qd_ref, sv + eps);
-    EXPECT_LE(d.kp, c.kp + eps);
-    EXPECT_LT(c.kp - d.kp, skp + eps);
-    EXPECT_LE(d.kd, c.kd + eps);
-    EXPECT_LT(c.kd - d.kd, skd + eps);
-    EXPECT_LE(d.tau_ff, c.tau_ff + eps);
-    EXPECT_LT(c.tau_ff - d.tau_ff, st + eps);
+    // Truncation: decoded value is at or below the input (up to the encoder's
+    // 1e-6-code nudge), by less than one step.
+    EXPECT_LE(d.q_ref, c.q_ref + 1e-6 * sp);
+    EXPECT_LT(c.q_ref - d.q_ref, sp);
+    EXPECT_LE(d.qd_ref, c.qd_ref + 1e-6 * sv);
+    EXPECT_LT(c.qd_ref - d.qd_ref, sv);
+    EXPECT_LE(d.kp, c.kp + 1e-6 * skp);
+    EXPECT_LT(c.kp - d.kp, skp);
+    EXPECT_LE(d.kd, c.kd + 1e-6 * skd);
+    EXPECT_LT(c.kd - d.kd, skd);
+    EXPECT_LE(d.tau_ff, c.tau_ff + 1e-6 * st);
+    EXPECT_LT(c.tau_ff - d.tau_ff, st);
   }
 }
 
