@@ -1,0 +1,110 @@
+#include "hil/closed_loop/jump_trial.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace omnileap::hil {
+
+namespace {
+constexpr double kRad2Deg = 180.0 / M_PI;
+double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+bool anyFootDown(const ContactReport& c) {
+  for (bool b : c.foot_in_contact)
+    if (b) return true;
+  return false;
+}
+}  // namespace
+
+JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const JumpTrialParams& p) {
+  JumpResult r;
+  r.command = cmd;
+  r.t_command = loop.time();
+  const dyn::RobotState start = loop.sim().truth();
+  const Mat3 R0 = start.orientation.toRotationMatrix();
+  const double yaw0 = rollPitchYaw(R0).z();
+  const double z0 = start.position.z();
+  r.commanded = Vec3(cmd.distance_m * std::cos(yaw0 + cmd.direction_rad),
+                     cmd.distance_m * std::sin(yaw0 + cmd.direction_rad), cmd.yaw_rad);
+  r.accepted = loop.command(cmd);
+  if (!r.accepted) return r;
+  r.min_friction_margin = std::numeric_limits<double>::infinity();
+
+  int air_ticks = 0;
+  double first_air = 0.0;
+  const auto& lim = config::kRobot.limits.tau_max;
+  const int jumps_landed0 = loop.controller().status().jumps_landed;
+  while (true) {
+    loop.step();
+    const double t = loop.time();
+    const RobotSimulator& sim = loop.sim();
+    const ContactReport& c = sim.contacts();
+    const TickRecord& rec = loop.lastRecord();
+    const jump::ControllerStatus& st = loop.controller().status();
+    if (st.phase == jump::Phase::kPush && r.t_push == 0.0) r.t_push = t;
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double a = std::abs(rec.tau[j]), ff = std::abs(rec.tau_ff[j]);
+      r.peak_abs_tau[j] = std::max(r.peak_abs_tau[j], a);
+      r.peak_abs_tau_ff[j] = std::max(r.peak_abs_tau_ff[j], ff);
+      const double ratio = a / lim[j % kJointsPerLeg];
+      if (ratio > r.max_torque_ratio) {
+        r.max_torque_ratio = ratio;
+        r.torque_limit = lim[j % kJointsPerLeg];
+      }
+    }
+    if (anyFootDown(c)) r.min_friction_margin = std::min(r.min_friction_margin, c.min_friction_margin);
+    if (c.body_contact) r.body_contact = true;
+    if (st.phase == jump::Phase::kSafe) r.went_safe = true;
+    if (sim.diverged()) r.diverged = true;
+
+    if (!r.lifted_off) {
+      if (!anyFootDown(c)) {
+        if (air_ticks++ == 0) first_air = t;
+        if (air_ticks >= p.liftoff_ticks) {
+          r.lifted_off = true;
+          r.t_liftoff = first_air;
+        }
+      } else {
+        air_ticks = 0;
+      }
+    } else if (!r.touched_down) {
+      r.apex_abs_m = std::max(r.apex_abs_m, rec.p_true.z());
+      if (anyFootDown(c)) {
+        r.touched_down = true;
+        r.t_touchdown = t;
+      }
+    } else {
+      r.max_abs_roll_deg = std::max(r.max_abs_roll_deg, std::abs(rec.rpy.x()) * kRad2Deg);
+      r.max_abs_pitch_deg = std::max(r.max_abs_pitch_deg, std::abs(rec.rpy.y()) * kRad2Deg);
+    }
+    const bool settled = r.touched_down && t - r.t_touchdown >= p.settle_after_touchdown &&
+                         (st.phase == jump::Phase::kStand || st.jumps_landed > jumps_landed0);
+    if (settled || r.went_safe || r.diverged) break;
+    if (t - r.t_command > p.timeout) {
+      r.timed_out = true;
+      break;
+    }
+  }
+  const dyn::RobotState& s = loop.sim().truth();
+  const Mat3 R = s.orientation.toRotationMatrix();
+  const Vec3 rpy = rollPitchYaw(R);
+  r.t_end = loop.time();
+  r.achieved = Vec3(s.position.x() - start.position.x(), s.position.y() - start.position.y(),
+                    wrapAngle(rpy.z() - yaw0));
+  r.roll_landing_deg = rpy.x() * kRad2Deg;
+  r.pitch_landing_deg = rpy.y() * kRad2Deg;
+  r.end_speed = (R * s.v_body).norm();
+  r.end_rate = s.omega_body.norm();
+  r.pushoff_s = r.lifted_off ? r.t_liftoff - r.t_push : 0.0;
+  r.flight_s = r.touched_down ? r.t_touchdown - r.t_liftoff : 0.0;
+  r.apex_m = r.lifted_off ? r.apex_abs_m - z0 : 0.0;
+  r.clamped = loop.controller().status().command_clamped;
+  for (int j = 0; j < kNumJoints; ++j) r.peak_abs_torque = std::max(r.peak_abs_torque, r.peak_abs_tau[j]);
+  if (!std::isfinite(r.min_friction_margin)) r.min_friction_margin = 0.0;
+  r.success = r.touched_down && !r.went_safe && !r.diverged && !r.timed_out && !r.body_contact &&
+              r.max_abs_roll_deg < p.max_tilt_deg && r.max_abs_pitch_deg < p.max_tilt_deg &&
+              r.end_speed < p.still_speed && r.end_rate < p.still_rate;
+  return r;
+}
+
+}  // namespace omnileap::hil

@@ -1,0 +1,57 @@
+// One scored jump on the built-in model: command it from STAND, run until the
+// robot has stood for settle_after_touchdown seconds after touchdown (or a
+// timeout), and measure what happened from the model's truth.
+//
+// Lift-off and touchdown are taken from the model's foot contacts, made robust
+// against chatter during the fast leg extension: lift-off is the first tick
+// of a run of >= liftoff_ticks ticks with no foot in contact; touchdown the
+// first tick after lift-off with any foot in contact.
+//
+// success = the robot landed on its feet (a touchdown happened, the model did
+// not diverge, the controller did not go SAFE), |roll| and |pitch| stayed
+// under 15 deg from touchdown to the end, nothing but the feet touched the
+// ground, and 1 s after touchdown it stood still (|v| < 0.05 m/s,
+// |omega| < 0.2 rad/s).
+#pragma once
+
+#include "hil/closed_loop/closed_loop.hpp"
+
+namespace omnileap::hil {
+
+struct JumpTrialParams {
+  double settle_after_touchdown = 1.0;  // s
+  double timeout = 4.0;                 // s after the command
+  int liftoff_ticks = 5;
+  double max_tilt_deg = 15.0;
+  double still_speed = 0.05;            // m/s
+  double still_rate = 0.2;              // rad/s
+};
+
+struct JumpResult {
+  jump::JumpCommand command;
+  bool accepted = false;
+  bool clamped = false;
+  Vec3 commanded = Vec3::Zero();   // x, y (world, from the start), yaw (rad)
+  Vec3 achieved = Vec3::Zero();    // same, measured at touchdown + settle
+  double t_command = 0.0, t_push = 0.0, t_liftoff = 0.0, t_touchdown = 0.0, t_end = 0.0;
+  double pushoff_s = 0.0;          // push start -> lift-off
+  double flight_s = 0.0;           // lift-off -> touchdown
+  double apex_m = 0.0;             // highest body origin above its start height during the flight
+  double apex_abs_m = 0.0;         // highest body origin above the ground
+  double peak_abs_tau[kNumJoints] = {};  // applied joint torque, N m
+  double peak_abs_tau_ff[kNumJoints] = {};  // commanded feed-forward, N m
+  double peak_abs_torque = 0.0;    // max over joints
+  double torque_limit = 0.0;       // limit of the joint with the largest |tau| / limit
+  double max_torque_ratio = 0.0;   // max over joints and time of |tau| / limit
+  double min_friction_margin = 0.0;  // N, min over the jump of (mu fn - |ft|) of the feet in contact
+  bool body_contact = false;
+  double roll_landing_deg = 0.0, pitch_landing_deg = 0.0;   // at the end
+  double max_abs_roll_deg = 0.0, max_abs_pitch_deg = 0.0;   // touchdown -> end
+  double end_speed = 0.0, end_rate = 0.0;
+  bool lifted_off = false, touched_down = false, went_safe = false, diverged = false, timed_out = false;
+  bool success = false;
+};
+
+JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const JumpTrialParams& p = JumpTrialParams{});
+
+}  // namespace omnileap::hil

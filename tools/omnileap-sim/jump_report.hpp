@@ -1,0 +1,22 @@
+// Per-jump reports of omnileap-sim: the terminal table and the JSON array.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "hil/closed_loop/jump_trial.hpp"
+
+namespace omnileap::simtool {
+
+struct NamedResult {
+  std::string direction;   // "front", ... or the angle in degrees
+  double direction_deg = 0;
+  hil::JumpResult r;
+};
+
+void printTable(const std::vector<NamedResult>& results);
+bool writeJson(const std::string& path, const std::vector<NamedResult>& results);
+// Landing displacement error relative to the commanded distance.
+double relativeError(const hil::JumpResult& r);
+
+}  // namespace omnileap::simtool

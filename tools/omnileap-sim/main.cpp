@@ -1,0 +1,258 @@
+// omnileap-sim: omnidirectional jumps of the controller on the built-in model.
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "hil/closed_loop/jump_trial.hpp"
+#include "jump_report.hpp"
+#include "plots.hpp"
+#include "tick_log.hpp"
+
+using namespace omnileap;
+using simtool::NamedResult;
+
+namespace {
+
+const char* kUsage = R"(usage: omnileap-sim MODE [options]
+
+Runs the omnileap controller at 1 kHz against the built-in rigid-body model of
+the Mini Cheetah and reports every jump.
+
+modes:
+  --jump DIR_DEG DIST_M [--yaw DEG]   one jump: direction (0 = forward, 90 = left,
+                                      body frame), horizontal distance, optional yaw
+  --sequence eight [--distance M]     front, back, left, right, front-left,
+                                      front-right, rear-left, rear-right (0.15 m each)
+  --sequence consecutive [--count N]  N jumps without reset (default 5), cycling
+                                      front, left, back, right (0.15 m each)
+  --sweep N [--seed S]                N random jump commands across Table I's reach;
+                                      prints success rate and error statistics
+
+options:
+  --json FILE     write one JSON object per jump (array)
+  --csv FILE      1 kHz log (default build/sim/omnileap-sim.csv; sweeps: none)
+  --plots DIR     PNG plots with gnuplot (default build/sim); --no-plots to skip
+  --quiet         no per-jump table
+  --help          this text
+
+Distances beyond what Table I's take-off states can reach in that direction
+are an error (the reach is printed), not a silent clamp.
+)";
+
+[[noreturn]] void die(const std::string& msg) {
+  std::fprintf(stderr, "omnileap-sim: %s (try --help)\n", msg.c_str());
+  std::exit(2);
+}
+
+double number(const char* s, const char* what) {
+  if (!s) die(std::string("missing ") + what);
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0' || !std::isfinite(v)) die(std::string(what) + " is not a number: '" + s + "'");
+  return v;
+}
+
+struct Dir {
+  const char* name;
+  double deg;
+};
+const Dir kEight[8] = {{"front", 0},        {"back", 180},        {"left", 90},       {"right", -90},
+                       {"front-left", 45},  {"front-right", -45}, {"rear-left", 135}, {"rear-right", -135}};
+
+void checkReach(double deg, double dist, double yaw_deg) {
+  const double reach = jump::reachAlong(deg * M_PI / 180.0, config::kJump.takeoff_vz);
+  if (dist < 0) die("distance must be >= 0");
+  if (dist > reach + 1e-12) {
+    char b[200];
+    std::snprintf(b, sizeof b, "%.3f m at %.1f deg is beyond Table I's reach in that direction (%.3f m)", dist, deg,
+                  reach);
+    die(b);
+  }
+  const jump::TakeoffTarget t = jump::mapJumpCommand({deg * M_PI / 180, 0.0, 0.0});
+  if (std::abs(yaw_deg) * M_PI / 180 > t.max_yaw + 1e-12) {
+    char b[200];
+    std::snprintf(b, sizeof b, "yaw %.1f deg is beyond the reachable %.1f deg", yaw_deg, t.max_yaw * 180 / M_PI);
+    die(b);
+  }
+}
+
+void mkdirs(const std::string& path) {
+  std::string cur;
+  for (size_t i = 0; i < path.size(); ++i) {
+    cur += path[i];
+    if (path[i] == '/' || i + 1 == path.size()) mkdir(cur.c_str(), 0755);
+  }
+}
+
+std::string dirOf(const std::string& p) {
+  const size_t k = p.rfind('/');
+  return k == std::string::npos ? "." : p.substr(0, k);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string mode, seq, json, csv = "build/sim/omnileap-sim.csv", plots = "build/sim";
+  bool no_plots = false, quiet = false, csv_given = false;
+  double jdir = 0, jdist = 0, jyaw = 0, seq_dist = 0.15;
+  int count = 5, sweep_n = 0;
+  unsigned seed = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&](const char* what) -> const char* {
+      if (i + 1 >= argc) die(std::string(a) + " needs " + what);
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--jump") {
+      mode = "jump";
+      jdir = number(next("DIR_DEG"), "DIR_DEG");
+      jdist = number(next("DIST_M"), "DIST_M");
+    } else if (a == "--yaw") {
+      jyaw = number(next("DEG"), "yaw");
+    } else if (a == "--sequence") {
+      mode = "sequence";
+      seq = next("eight|consecutive");
+      if (seq != "eight" && seq != "consecutive") die("unknown sequence '" + seq + "' (eight, consecutive)");
+    } else if (a == "--count") {
+      const double c = number(next("N"), "count");
+      if (c < 1 || c > 1000 || c != std::floor(c)) die("--count takes a whole number from 1 to 1000");
+      count = int(c);
+    } else if (a == "--distance") {
+      seq_dist = number(next("M"), "distance");
+    } else if (a == "--sweep") {
+      mode = "sweep";
+      const double c = number(next("N"), "sweep count");
+      if (c < 1 || c != std::floor(c)) die("--sweep takes a whole number >= 1");
+      sweep_n = int(c);
+    } else if (a == "--seed") {
+      seed = unsigned(number(next("S"), "seed"));
+    } else if (a == "--json") {
+      json = next("FILE");
+    } else if (a == "--csv") {
+      csv = next("FILE");
+      csv_given = true;
+    } else if (a == "--plots") {
+      plots = next("DIR");
+    } else if (a == "--no-plots") {
+      no_plots = true;
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else {
+      die("unknown argument '" + a + "'");
+    }
+  }
+  if (mode.empty()) die("choose --jump, --sequence or --sweep");
+
+  // The plan of jumps.
+  std::vector<NamedResult> plan;
+  auto add = [&](const std::string& name, double deg, double dist, double yaw_deg) {
+    checkReach(deg, dist, yaw_deg);
+    NamedResult n;
+    n.direction = name;
+    n.direction_deg = deg;
+    n.r.command = {deg * M_PI / 180, dist, yaw_deg * M_PI / 180};
+    plan.push_back(n);
+  };
+  if (mode == "jump") {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f deg", jdir);
+    add(b, jdir, jdist, jyaw);
+  } else if (mode == "sequence" && seq == "eight") {
+    for (const Dir& d : kEight) add(d.name, d.deg, seq_dist, 0);
+  } else if (mode == "sequence") {
+    const Dir cyc[4] = {kEight[0], kEight[2], kEight[1], kEight[3]};
+    for (int k = 0; k < count; ++k) add(cyc[k % 4].name, cyc[k % 4].deg, seq_dist, 0);
+  } else {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> ang(-180, 180), u(0.0, 1.0);
+    for (int k = 0; k < sweep_n; ++k) {
+      const double deg = ang(rng);
+      const double reach = jump::reachAlong(deg * M_PI / 180, config::kJump.takeoff_vz);
+      char b[32];
+      std::snprintf(b, sizeof b, "%.1f deg", deg);
+      add(b, deg, (0.1 + 0.9 * u(rng)) * reach, 0);
+    }
+  }
+
+  // One closed loop for the whole run: the eight directions are each jumped
+  // from a fresh standing start; consecutive jumps and sweeps go on without reset
+  // unless a jump failed.
+  static hil::ClosedLoop loop;
+  simtool::CsvTickLog log;
+  const bool want_csv = mode != "sweep" || csv_given;
+  if (want_csv) {
+    mkdirs(dirOf(csv));
+    if (!log.open(csv)) die("cannot write " + csv);
+    loop.setObserver(&log);
+  }
+  loop.resetStanding();
+  const bool reset_each = (mode == "sequence" && seq == "eight") || mode == "sweep";
+  double first_landing = 0.0;
+  const auto wall0 = std::chrono::steady_clock::now();
+  double sim_time = 0.0;
+  for (size_t k = 0; k < plan.size(); ++k) {
+    if (k > 0 && (reset_each || !plan[k - 1].r.success)) {
+      sim_time += loop.time();
+      log.setTimeOffset(sim_time);
+      loop.resetStanding();
+    }
+    // Let the controller settle on the model before the first jump.
+    for (int i = 0; i < 200; ++i) loop.step();
+    double landing_start = 0.0;
+    plan[k].r = hil::runJumpTrial(loop, plan[k].r.command);
+    landing_start = loop.controller().status().t_landing;
+    if (k == 0) first_landing = landing_start;
+    if (mode == "sweep") {
+      int ok = 0;
+      for (size_t i = 0; i <= k; ++i) ok += plan[i].r.success;
+      std::fprintf(stderr, "\r  sweep %zu/%zu  success %d (%.0f%%)   ", k + 1, plan.size(), ok, 100.0 * ok / double(k + 1));
+    }
+  }
+  sim_time += loop.time();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (mode == "sweep") std::fprintf(stderr, "\n");
+  log.close();
+
+  if (!quiet) simtool::printTable(plan);
+  std::printf("simulated %.1f s in %.2f s wall (%.0fx real time)\n", sim_time, wall, sim_time / wall);
+  if (mode == "sweep") {
+    std::vector<double> errs;
+    int ok = 0;
+    for (const auto& n : plan) {
+      ok += n.r.success;
+      if (n.r.success) errs.push_back(simtool::relativeError(n.r));
+    }
+    std::sort(errs.begin(), errs.end());
+    std::printf("sweep: %d of %zu succeeded (%.1f%%)", ok, plan.size(), 100.0 * ok / double(plan.size()));
+    if (!errs.empty())
+      std::printf("; landing error / distance over the successes: median %.1f%%, p90 %.1f%%, max %.1f%%",
+                  100 * errs[errs.size() / 2], 100 * errs[size_t(0.9 * double(errs.size() - 1))], 100 * errs.back());
+    std::printf("\n");
+  }
+  if (!json.empty()) {
+    mkdirs(dirOf(json));
+    if (!simtool::writeJson(json, plan)) die("cannot write " + json);
+    std::printf("JSON: %s\n", json.c_str());
+  }
+  if (want_csv) std::printf("CSV (1 kHz): %s\n", csv.c_str());
+  if (want_csv && !no_plots && !plan.empty()) {
+    mkdirs(plots);
+    std::string written;
+    // Plots cover the first jump (the CSV holds the whole run).
+    if (simtool::plotRun(csv, plots, plan[0].r, first_landing, written)) std::printf("plots: %s\n", written.c_str());
+  }
+  int ok = 0;
+  for (const auto& n : plan) ok += n.r.success;
+  return ok == int(plan.size()) ? 0 : 1;
+}

@@ -1,0 +1,66 @@
+#include "tick_log.hpp"
+
+#include <vector>
+
+namespace omnileap::simtool {
+
+namespace {
+const char* kLegs[4] = {"FR", "FL", "RR", "RL"};
+const char* kJoints[3] = {"abad", "hip", "knee"};
+
+std::vector<std::string> header() {
+  std::vector<std::string> h = {"t", "phase"};
+  for (const char* g : {"p_ref", "p", "v_ref", "v", "p_est", "v_est"})
+    for (const char* a : {"x", "y", "z"}) h.push_back(std::string(g) + "_" + a);
+  for (const char* a : {"roll", "pitch", "yaw"}) h.push_back(a);
+  for (const char* g : {"foot", "grf"})
+    for (const char* leg : kLegs)
+      for (const char* a : {"x", "y", "z"}) h.push_back(std::string(g) + "_" + leg + "_" + a);
+  for (const char* g : {"q", "qd", "tau", "tau_ff"})
+    for (const char* leg : kLegs)
+      for (const char* j : kJoints) h.push_back(std::string(g) + "_" + leg + "_" + j);
+  h.push_back("body_contact");
+  return h;
+}
+}  // namespace
+
+int CsvTickLog::columnOf(const std::string& name) {
+  const auto h = header();
+  for (size_t i = 0; i < h.size(); ++i)
+    if (h[i] == name) return int(i) + 1;
+  return -1;
+}
+
+bool CsvTickLog::open(const std::string& path) {
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) return false;
+  const auto h = header();
+  for (size_t i = 0; i < h.size(); ++i) std::fprintf(f_, "%s%s", i ? "," : "", h[i].c_str());
+  std::fprintf(f_, "\n");
+  return true;
+}
+
+void CsvTickLog::onTick(const hil::TickRecord& r) {
+  if (!f_) return;
+  std::fprintf(f_, "%.4f,%d", r.t + offset_, int(r.phase));
+  auto v3 = [&](const Vec3& v) { std::fprintf(f_, ",%.6g,%.6g,%.6g", v.x(), v.y(), v.z()); };
+  v3(r.p_ref);
+  v3(r.p_true);
+  v3(r.v_ref);
+  v3(r.v_true);
+  v3(r.p_est);
+  v3(r.v_est);
+  v3(r.rpy);
+  for (const auto& f : r.foot_world) v3(f);
+  for (const auto& f : r.grf) v3(f);
+  for (const Vec12* v : {&r.q, &r.qd, &r.tau, &r.tau_ff})
+    for (int j = 0; j < 12; ++j) std::fprintf(f_, ",%.6g", (*v)[j]);
+  std::fprintf(f_, ",%d\n", r.body_contact ? 1 : 0);
+}
+
+void CsvTickLog::close() {
+  if (f_) std::fclose(f_);
+  f_ = nullptr;
+}
+
+}  // namespace omnileap::simtool
