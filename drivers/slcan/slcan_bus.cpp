@@ -127,7 +127,7 @@ Status SlcanBus::open() {
     setError("%s: unsupported UART baud %u", path_, options_.uart_baud);
     return Status::kInvalid;
   }
-  char cmd[8];
+  char cmd[8] = {0};  // formatBitrate writes no NUL
   if (slcan::formatBitrate(options_.bitrate_code, cmd, sizeof(cmd)) == 0) {
     setError("%s: bad SLCAN bit-rate code S%d (0..8)", path_, options_.bitrate_code);
     return Status::kInvalid;
@@ -151,7 +151,9 @@ Status SlcanBus::open() {
   ::cfmakeraw(&tio);
   tio.c_cflag |= CLOCAL | CREAD;
   tio.c_cflag &= ~static_cast<tcflag_t>(CRTSCTS);
-  tio.c_cc[VMIN] = 0;
+  // VMIN 1 with O_NONBLOCK: "no data" is EAGAIN, so read() == 0 can only
+  // mean hang-up / end of file (with VMIN 0 a tty returns 0 when idle).
+  tio.c_cc[VMIN] = 1;
   tio.c_cc[VTIME] = 0;
   ::cfsetispeed(&tio, speed);
   ::cfsetospeed(&tio, speed);

@@ -152,7 +152,10 @@ void SlcanAdapterEmulator::handleLine(const char* line, size_t n) {
 bool SlcanAdapterEmulator::pump() {
   if (master_ < 0) return false;
   char buf[256];
-  for (;;) {
+  // Read only while the CAN side has room for every frame a read can hold
+  // (a frame PDU is at least 6 bytes): like a real adapter, a slow CAN side
+  // back-pressures the host through the tty instead of refusing frames.
+  while (from_host_.kCapacity - from_host_.size() >= sizeof(buf) / 6 + 1) {
     const ssize_t r = ::read(master_, buf, sizeof(buf));
     if (r <= 0) break;  // EAGAIN (nothing), or EIO: no slave open
     for (ssize_t i = 0; i < r; ++i) {
