@@ -21,19 +21,30 @@ namespace omnileap::plan {
 
 namespace {
 
-// Only the rows of a segment's Hessian that multiply its own v, a (rows 1,2
-// and 4,5) are needed.
+// Rows of a segment's Hessian H_mn = K_mn h^(e_m + e_n - 5) that the solve
+// needs: those of the segment's own v, a at its left end (rows 1, 2) and
+// right end (rows 4, 5). Written out with literal indices so that every
+// entry is one multiply by a folded constant.
 struct SegmentHessian {
-  double H[6][6];
+  double lv[6], la[6], rv[6], ra[6];
 };
 
 void segmentHessian(double h, SegmentHessian& out) {
-  // ip[k] = h^(k - 5), k = e_m + e_n in 0..4.
-  double ip[5];
-  ip[4] = 1.0 / h;
-  for (int k = 3; k >= 0; --k) ip[k] = ip[k + 1] * ip[4];
-  for (int m = 0; m < 6; ++m)
-    for (int n = 0; n < 6; ++n) out.H[m][n] = kUnitJerkHessian[m][n] * ip[kBoundaryOrder[m] + kBoundaryOrder[n]];
+  constexpr auto& K = kUnitJerkHessian;
+  const double i1 = 1.0 / h;  // h^-1
+  const double i2 = i1 * i1;
+  const double i3 = i2 * i1;
+  const double i4 = i2 * i2;
+  // Column powers for a v row (e_m = 1): h^-4, h^-3, h^-2, h^-4, h^-3, h^-2;
+  // for an a row (e_m = 2): h^-3, h^-2, h^-1, h^-3, h^-2, h^-1.
+  out.lv[0] = K[1][0] * i4; out.lv[1] = K[1][1] * i3; out.lv[2] = K[1][2] * i2;
+  out.lv[3] = K[1][3] * i4; out.lv[4] = K[1][4] * i3; out.lv[5] = K[1][5] * i2;
+  out.la[0] = K[2][0] * i3; out.la[1] = K[2][1] * i2; out.la[2] = K[2][2] * i1;
+  out.la[3] = K[2][3] * i3; out.la[4] = K[2][4] * i2; out.la[5] = K[2][5] * i1;
+  out.rv[0] = K[4][0] * i4; out.rv[1] = K[4][1] * i3; out.rv[2] = K[4][2] * i2;
+  out.rv[3] = K[4][3] * i4; out.rv[4] = K[4][4] * i3; out.rv[5] = K[4][5] * i2;
+  out.ra[0] = K[5][0] * i3; out.ra[1] = K[5][1] * i2; out.ra[2] = K[5][2] * i1;
+  out.ra[3] = K[5][3] * i3; out.ra[4] = K[5][4] * i2; out.ra[5] = K[5][5] * i1;
 }
 
 // 2x2 matrix [[a, b], [c, d]].
@@ -67,12 +78,12 @@ void factor(const SegmentTimes& t, Factorization& f) {
     f.h[s] = t.T[s + 1] - t.T[s];
     segmentHessian(f.h[s], f.seg[s]);
   }
-  const auto& H1 = f.seg[0].H;
-  const auto& H2 = f.seg[1].H;
-  const auto& H3 = f.seg[2].H;
-  const M2 a1{H1[4][4] + H2[1][1], H1[4][5] + H2[1][2], H1[5][4] + H2[2][1], H1[5][5] + H2[2][2]};
-  const M2 b{H2[1][4], H2[1][5], H2[2][4], H2[2][5]};
-  const M2 a2{H2[4][4] + H3[1][1], H2[4][5] + H3[1][2], H2[5][4] + H3[2][1], H2[5][5] + H3[2][2]};
+  const SegmentHessian& H1 = f.seg[0];
+  const SegmentHessian& H2 = f.seg[1];
+  const SegmentHessian& H3 = f.seg[2];
+  const M2 a1{H1.rv[4] + H2.lv[1], H1.rv[5] + H2.lv[2], H1.ra[4] + H2.la[1], H1.ra[5] + H2.la[2]};
+  const M2 b{H2.lv[4], H2.lv[5], H2.la[4], H2.la[5]};
+  const M2 a2{H2.rv[4] + H3.lv[1], H2.rv[5] + H3.lv[2], H2.ra[4] + H3.la[1], H2.ra[5] + H3.la[2]};
   f.a1_inv = inv(a1);
   f.bt = {b.a, b.c, b.b, b.d};
   f.w = mul(f.a1_inv, b);
@@ -84,19 +95,19 @@ void factor(const SegmentTimes& t, Factorization& f) {
 // digits to a large world offset) and p0 is added back to the constant term.
 void solveAxis(const Factorization& f, double p0, double v0, double a0, double p1, double p2, double p3, double v3,
                double a3, double coeff[3][6]) {
-  const auto& H1 = f.seg[0].H;
-  const auto& H2 = f.seg[1].H;
-  const auto& H3 = f.seg[2].H;
+  const SegmentHessian& H1 = f.seg[0];
+  const SegmentHessian& H2 = f.seg[1];
+  const SegmentHessian& H3 = f.seg[2];
   const double q1 = p1 - p0;
   const double q2 = p2 - p0;
   const double q3 = p3 - p0;
   // g = -R_PF d_F (the position columns 0 and 3 of each H: q_left, q_right).
-  double g1[2], g2[2];
-  for (int i = 0; i < 2; ++i) {
-    g1[i] = -(H1[4 + i][1] * v0 + H1[4 + i][2] * a0 + H1[4 + i][3] * q1 + H2[1 + i][0] * q1 + H2[1 + i][3] * q2);
-    g2[i] = -(H2[4 + i][0] * q1 + H2[4 + i][3] * q2 + H3[1 + i][0] * q2 + H3[1 + i][3] * q3 + H3[1 + i][4] * v3 +
-              H3[1 + i][5] * a3);
-  }
+  const double g1[2] = {
+      -(H1.rv[1] * v0 + H1.rv[2] * a0 + H1.rv[3] * q1 + H2.lv[0] * q1 + H2.lv[3] * q2),
+      -(H1.ra[1] * v0 + H1.ra[2] * a0 + H1.ra[3] * q1 + H2.la[0] * q1 + H2.la[3] * q2)};
+  const double g2[2] = {
+      -(H2.rv[0] * q1 + H2.rv[3] * q2 + H3.lv[0] * q2 + H3.lv[3] * q3 + H3.lv[4] * v3 + H3.lv[5] * a3),
+      -(H2.ra[0] * q1 + H2.ra[3] * q2 + H3.la[0] * q2 + H3.la[3] * q3 + H3.la[4] * v3 + H3.la[5] * a3)};
   // x2 = S^-1 (g2 - B^T A1^-1 g1),  x1 = A1^-1 (g1 - B x2) = A1^-1 g1 - W x2.
   double y1[2], t[2], x1[2], x2[2], wx[2];
   apply(f.a1_inv, g1, y1);
@@ -116,11 +127,16 @@ void solveAxis(const Factorization& f, double p0, double v0, double a0, double p
   for (int s = 0; s < 3; ++s) coeff[s][0] += p0;
 }
 
-bool finite3(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+// |x| <= kMaxInputMagnitude per component; false for NaN and Inf too.
+bool bounded3(const Vec3& v) {
+  return std::fabs(v.x()) <= kMaxInputMagnitude && std::fabs(v.y()) <= kMaxInputMagnitude &&
+         std::fabs(v.z()) <= kMaxInputMagnitude;
+}
 
 bool validTimes(const SegmentTimes& t) {
   // Written so that NaN fails every comparison.
-  return t.T[0] == 0.0 && t.T[1] > t.T[0] && t.T[2] > t.T[1] && t.T[3] > t.T[2] && std::isfinite(t.T[3]);
+  return t.T[0] == 0.0 && t.T[1] - t.T[0] >= kMinSegmentDuration && t.T[2] - t.T[1] >= kMinSegmentDuration &&
+         t.T[3] - t.T[2] >= kMinSegmentDuration && t.T[3] <= kMaxPushDuration;
 }
 
 void hold(const Vec3& p0, const SegmentTimes& t, MinJerkTrajectory& out) {
@@ -137,8 +153,10 @@ void hold(const Vec3& p0, const SegmentTimes& t, MinJerkTrajectory& out) {
 }  // namespace
 
 PlanStatus planWithTimes(const PlanRequest& r, const SegmentTimes& t, MinJerkTrajectory& out) {
-  if (!(validTimes(t) && finite3(r.p0) && finite3(r.v0) && finite3(r.a0) && finite3(r.p_end) && finite3(r.v_end) &&
-        finite3(r.a_end))) {
+  // With inputs and durations in these ranges no coefficient can overflow
+  // (the largest factor is |x| / h^5 <= 1e6 * 1e20), so the output needs no check.
+  if (!(validTimes(t) && bounded3(r.p0) && bounded3(r.v0) && bounded3(r.a0) && bounded3(r.p_end) &&
+        bounded3(r.v_end) && bounded3(r.a_end))) {
     hold(r.p0, t, out);
     return PlanStatus::kBadInput;
   }
@@ -151,14 +169,6 @@ PlanStatus planWithTimes(const PlanRequest& r, const SegmentTimes& t, MinJerkTra
     solveAxis(f, r.p0[axis], r.v0[axis], r.a0[axis], p1, p2, r.p_end[axis], r.v_end[axis], r.a_end[axis],
               out.coeff[axis]);
   }
-  // Extreme durations (e.g. 1e-200 s) can overflow the scaled Hessian.
-  for (int axis = 0; axis < 3; ++axis)
-    for (int s = 0; s < 3; ++s)
-      for (int k = 0; k < 6; ++k)
-        if (!std::isfinite(out.coeff[axis][s][k])) {
-          hold(r.p0, t, out);
-          return PlanStatus::kBadInput;
-        }
   return PlanStatus::kOk;
 }
 

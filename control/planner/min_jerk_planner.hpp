@@ -44,16 +44,24 @@ enum class PlanStatus : uint8_t {
   kBadInput,  // NaN/Inf or bad times: trajectory set to hold p0
 };
 
+// What planWithTimes accepts (anything else is kBadInput): every request
+// component within +-kMaxInputMagnitude (m, m/s, m/s^2; NaN/Inf fail), T[0] = 0,
+// every segment at least kMinSegmentDuration long, T[3] <= kMaxPushDuration.
+// These bounds keep every coefficient finite.
+inline constexpr double kMaxInputMagnitude = 1e6;
+inline constexpr double kMinSegmentDuration = 1e-4;  // s
+inline constexpr double kMaxPushDuration = 1e3;      // s
+
 // Push duration and its split into the three trapezoid phases: the shortest
 // duration at which the horizontal trapezoid ramps stay within
 // params.a_xy_max, clamped to [params.t_min, params.t_max]. Non-finite input
 // gives the split of params.t_max.
 SegmentTimes allocateTimes(const PlanRequest& r, const config::PlannerParams& params);
 
-// Solves the minimum-jerk problem for given times. On kBadInput (non-finite
-// request, T[0] != 0 or times not strictly increasing) `out` holds p0 (its
-// non-finite components replaced by 0) with zero velocity, on `t` if those
-// times are valid, else on kHoldTimes.
+// Solves the minimum-jerk problem for given times. On kBadInput (request or
+// times outside the accepted ranges above) `out` holds p0 (its non-finite
+// components replaced by 0) with zero velocity, on `t` if those times are
+// valid, else on kHoldTimes.
 PlanStatus planWithTimes(const PlanRequest& r, const SegmentTimes& t, MinJerkTrajectory& out);
 
 // allocateTimes + planWithTimes.

@@ -1,6 +1,7 @@
 // allocateTimes: push duration from the horizontal trapezoid ramps.
 #include "control/planner/time_allocation.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/planner/min_jerk_planner.hpp"
@@ -40,12 +41,12 @@ SegmentTimes allocateTimes(const PlanRequest& r, const config::PlannerParams& pa
       const double ve = r.v_end[axis];
       const double k = -(v0 * f1 + ve * f3) / (2.0 * c);
       // Ramp 1: |v_c - v0| <= a f1 T, i.e. |D/c + (k - v0) T| <= a f1 T^2.
-      total = std::fmax(total, rampBoundDuration(d_over_c, k - v0, params.a_xy_max * f1));
+      total = std::max(total, rampBoundDuration(d_over_c, k - v0, params.a_xy_max * f1));
       // Ramp 3: |v_end - v_c| <= a f3 T, i.e. |D/c + (k - ve) T| <= a f3 T^2.
-      total = std::fmax(total, rampBoundDuration(d_over_c, k - ve, params.a_xy_max * f3));
+      total = std::max(total, rampBoundDuration(d_over_c, k - ve, params.a_xy_max * f3));
     }
   }
-  return split(std::fmin(total, params.t_max), params);
+  return split(std::min(total, params.t_max), params);
 }
 
 }  // namespace omnileap::plan

@@ -279,10 +279,27 @@ TEST(MinJerkPlanner, BadInputGivesAFiniteHold) {
     for (int i = 0; i < 4; ++i) EXPECT_EQ(tr.times.T[i], kHoldTimes.T[i]);
   }
 
-  // Durations so short that the scaled Hessian overflows are refused too.
-  const SegmentTimes tiny{{0.0, 1e-200, 2e-200, 3e-200}};
-  EXPECT_EQ(planWithTimes(good, tiny, tr), PlanStatus::kBadInput);
+  // Durations so short that h^-5 would overflow, segments under the minimum,
+  // absurd push lengths: refused.
+  const SegmentTimes refused[] = {
+      {{0.0, 1e-200, 2e-200, 3e-200}},
+      {{0.0, 0.1, 0.1 + 0.5 * kMinSegmentDuration, 0.3}},
+      {{0.0, 0.1, 0.2, 2.0 * kMaxPushDuration}},
+  };
+  for (const SegmentTimes& t : refused) {
+    EXPECT_EQ(planWithTimes(good, t, tr), PlanStatus::kBadInput);
+    expectFiniteHold(tr, good.p0);
+  }
+
+  // Finite but out-of-range magnitudes (they could overflow the coefficients).
+  PlanRequest huge = good;
+  huge.v_end.x() = 1e300;
+  EXPECT_EQ(planWithTimes(huge, good_t, tr), PlanStatus::kBadInput);
   expectFiniteHold(tr, good.p0);
+  huge = good;
+  huge.p0.z() = 2.0 * kMaxInputMagnitude;
+  EXPECT_EQ(planWithTimes(huge, good_t, tr), PlanStatus::kBadInput);
+  expectFiniteHold(tr, huge.p0);  // finite p0 is held as it is
 }
 
 TEST(MinJerkPlanner, AllocateTimesIsValidForNonFiniteInput) {
