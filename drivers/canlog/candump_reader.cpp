@@ -1,5 +1,7 @@
 #include "drivers/canlog/candump_reader.hpp"
 
+#include <cstring>
+
 namespace omnileap::canlog {
 
 bool CandumpReader::fill() {
@@ -20,21 +22,26 @@ bool CandumpReader::fill() {
 }
 
 CandumpReader::Event CandumpReader::next() {
-  line_len_ = 0;
+  size_t len = 0;
   bool too_long = false, any = false, newline = false;
   while (!newline) {
     if (pos_ == end_ && !fill()) break;
     any = true;
-    while (pos_ < end_) {
-      const char c = chunk_[pos_++];
-      if (c == '\n') {
-        newline = true;
-        break;
-      }
-      if (line_len_ < kLineCapacity) line_[line_len_++] = c;
-      else too_long = true;
-    }
+    // memchr + memcpy per segment: a byte-by-byte copy into a char buffer
+    // makes the compiler reload the members after every store (char aliases all).
+    const char* start = chunk_ + pos_;
+    const size_t avail = end_ - pos_;
+    const char* nl = static_cast<const char*>(std::memchr(start, '\n', avail));
+    const size_t seg = nl ? size_t(nl - start) : avail;
+    const size_t room = kLineCapacity - len;
+    const size_t take = seg < room ? seg : room;
+    std::memcpy(line_ + len, start, take);
+    len += take;
+    if (take < seg) too_long = true;
+    pos_ += nl ? seg + 1 : seg;
+    newline = nl != nullptr;
   }
+  line_len_ = len;
   line_[line_len_] = '\0';
   if (read_failed_ && !newline) return Event::kReadError;
   if (!any || (!newline && line_len_ == 0 && !too_long)) return Event::kEnd;
