@@ -3,10 +3,13 @@
 // in the VM (tests/vm) with vcan0 up they run a two-socket loopback.
 #include <gtest/gtest.h>
 #include <linux/can.h>
+#include <net/if.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <string>
 
 #include "drivers/can/socketcan_bus.hpp"
@@ -126,4 +129,53 @@ TEST(SocketCan, VcanKernelFilterFromConfig) {
   EXPECT_EQ(g.id, 0u);
   EXPECT_FALSE(g.extended);
   EXPECT_EQ(rx.poll(0, 50'000'000), PollResult::kTimeout);
+}
+
+TEST(SocketCan, VcanErrorFramesSetStateAndCounters) {
+  SKIP_WITHOUT_SOCKETCAN();
+  SocketCanBus rx("vcan0", FilterList{});  // no data frames, error frames only
+  SKIP_WITHOUT_VCAN0(rx);
+  // A plain raw socket injects error frames (vcan echoes whatever is written).
+  const int raw = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  ASSERT_GE(raw, 0);
+  ifreq ifr{};
+  std::snprintf(ifr.ifr_name, sizeof(ifr.ifr_name), "vcan0");
+  ASSERT_EQ(::ioctl(raw, SIOCGIFINDEX, &ifr), 0);
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = ifr.ifr_ifindex;
+  ASSERT_EQ(::bind(raw, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+  auto inject = [&](uint32_t classes, uint8_t d1) {
+    can_frame cf{};
+    cf.can_id = CAN_ERR_FLAG | classes;
+    cf.can_dlc = 8;
+    cf.data[1] = d1;
+    return ::write(raw, &cf, sizeof(cf)) == ssize_t(sizeof(cf));
+  };
+  ASSERT_TRUE(inject(0x004, 0x10));  // CRTL rx passive
+  ASSERT_TRUE(inject(0x040, 0));     // bus-off
+  // Error frames are not delivered: poll waits out its deadline, having
+  // consumed them.
+  EXPECT_EQ(rx.poll(0, 200'000'000), PollResult::kTimeout);
+  EXPECT_EQ(rx.counters().error_frames, 2u);
+  EXPECT_EQ(rx.counters().bus_off_events, 1u);
+  EXPECT_EQ(rx.state(), BusState::kBusOff);
+  EXPECT_TRUE(rx.lastErrorFrame().bus_off);
+  ASSERT_TRUE(inject(0x100, 0));  // restarted
+  EXPECT_EQ(rx.poll(0, 200'000'000), PollResult::kTimeout);
+  EXPECT_EQ(rx.state(), BusState::kActive);
+  EXPECT_EQ(rx.counters().restarts, 1u);
+  // With delivery on, the caller sees them as error frames.
+  SocketCanOptions o;
+  o.deliver_error_frames = true;
+  SocketCanBus rx2("vcan0", FilterList{}, o);
+  ASSERT_EQ(rx2.open(), Status::kOk);
+  ASSERT_TRUE(inject(0x040, 0));
+  ASSERT_EQ(rx2.poll(0, 1'000'000'000), PollResult::kReady);
+  CanFrame g;
+  ASSERT_TRUE(rx2.receive(g));
+  EXPECT_TRUE(g.error);
+  EXPECT_EQ(g.id, 0x040u);
+  EXPECT_EQ(rx2.counters().frames_in, 0u);  // error frames are not data frames
+  ::close(raw);
 }
