@@ -17,17 +17,21 @@ struct PlannerParams {
   double t_min;
   double t_max;
   // Per-axis horizontal acceleration allowed in the trapezoid's ramps, m/s^2.
-  // Friction bounds it by mu * g (with the feet loaded by body weight only);
-  // half of that leaves room for the quintic's overshoot of the trapezoid
-  // and for the VMC's feedback.
+  // Friction bounds it by mu * g with the feet loaded by body weight only
+  // (during the push they carry more, so this is conservative); 0.8 of it
+  // leaves room for the quintic's overshoot of the trapezoid.
   double a_xy_max;
 };
 
+// Chosen over 1e5 random Table I requests (control/planner/README.md): a
+// longer first ramp and a shorter last one make the crouch before a high
+// take-off velocity shallower; 0.2..0.4 s keeps the push under the paper's
+// 0.5 s with room for the flight phase detection.
 inline constexpr PlannerParams kPlanner{
-    {0.35, 0.30, 0.35},
-    0.25,
-    0.45,
-    2.45,   // 0.5 * mu * g with mu = 0.5 (Table I)
+    {0.40, 0.30, 0.30},
+    0.20,
+    0.40,
+    3.9,   // 0.8 * mu * g with mu = 0.5 (Table I)
 };
 
 static_assert(kPlanner.phase_fraction[0] > 0.0 && kPlanner.phase_fraction[1] > 0.0 &&
