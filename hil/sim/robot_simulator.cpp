@@ -3,8 +3,6 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Cholesky>
-
 #include "hil/model/articulated_body.hpp"
 
 namespace omnileap::hil {
@@ -30,6 +28,34 @@ void kneePositionAndJacobian(const kin::LegParams& lp, const Vec3& q, Vec3& p_b,
   J << 0.0, dx, 0.0,            //
       -r.z(), -s0 * dz, 0.0,    //
       r.y(), c0 * dz, 0.0;
+}
+
+// Solves H x = b for the symmetric positive definite mass matrix by an
+// in-place Cholesky factorisation (plain loops: Eigen's blocked LDLT trips
+// GCC's maybe-uninitialized warning under -march=native -Werror).
+void solveSpd(dyn::MatV& H, dyn::VecV& b) {
+  constexpr int n = dyn::kNv;
+  for (int j = 0; j < n; ++j) {
+    double d = H(j, j);
+    for (int k = 0; k < j; ++k) d -= H(j, k) * H(j, k);
+    const double ljj = std::sqrt(d);
+    H(j, j) = ljj;
+    for (int i = j + 1; i < n; ++i) {
+      double s = H(i, j);
+      for (int k = 0; k < j; ++k) s -= H(i, k) * H(j, k);
+      H(i, j) = s / ljj;
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L y = b
+    double s = b[i];
+    for (int k = 0; k < i; ++k) s -= H(i, k) * b[k];
+    b[i] = s / H(i, i);
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
+    double s = b[i];
+    for (int k = i + 1; k < n; ++k) s -= H(k, i) * b[k];
+    b[i] = s / H(i, i);
+  }
 }
 
 }  // namespace
@@ -221,7 +247,8 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
     // This costs a CRBA + 18x18 LDLT, but only while the body touches.
     dyn::MatV H;
     model_.massMatrix(state_, H);
-    vdot += H.ldlt().solve(body_gen);
+    solveSpd(H, body_gen);
+    vdot += body_gen;
   }
   // Classical acceleration of the body origin (the IMU) in the world frame.
   accel_world_ = R * (vdot.segment<3>(3) + w.cross(state_.v_body));

@@ -45,21 +45,23 @@ struct SimParams {
   SimImuParams imu;
 };
 
-// physics_dt 0.5 ms with 4 PD sub-steps (actuator PD evaluated at 8 kHz):
-// the fastest step at which the contact below and joint gains up to
-// kp 500 / kd 5 stay stable (hil/sim/README.md). Contact 4e4 N/m, 250 N s/m:
-// a standing foot sinks ~0.55 mm; mu 0.6 is inside the 0.5..0.8 range of
+// physics_dt 0.5 ms with 4 PD sub-steps (actuator PD evaluated at 8 kHz).
+// The damping is explicit, so h * d / m_eff < 2 must hold for the lightest
+// foot direction (~0.03 kg of lower leg + reflected rotor): tangential
+// damping 250 N s/m oscillated at the step's Nyquist rate, 50 is stable for
+// joint gains up to kp 500 / kd 5 (hil/sim/README.md). Normal 1e5 N/m: a
+// standing foot sinks ~0.22 mm. mu 0.6 is inside the 0.5..0.8 range of
 // rubber feet on concrete/carpet, above the controllers' assumed 0.5.
 inline constexpr SimParams kSim{
     0.5e-3,
     4,
-    {4.0e4, 250.0, 4.0e4, 250.0, 0.6},
+    {1.0e5, 150.0, 5.0e4, 50.0, 0.6},
     0.1,
     0.0,
     true,
     80.0,
-    2.0,
-    0.6,
+    3.0,
+    1.5,
     {0.0, 0.0, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0x5eedULL},
 };
 

@@ -1,0 +1,222 @@
+// The whole simulator (hil/sim/robot_simulator.hpp) on the real dynamics:
+// statics of a standing robot, a drop, a limp fall, energy of free flight,
+// the IMU on the simulated robot and bit-exact determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "hil/sim/robot_simulator.hpp"
+
+using namespace omnileap;
+using namespace omnileap::hil;
+
+namespace {
+
+const double kWeight = config::kSrb.mass * config::kRobot.gravity;  // 8.912 * 9.81
+
+ActuatorCommand holdStand(double kp, double kd) {
+  ActuatorCommand c;
+  for (int j = 0; j < kNumJoints; ++j) {
+    c.joint[j].q_ref = config::kStandJoint[j % kJointsPerLeg];
+    c.joint[j].kp = kp;
+    c.joint[j].kd = kd;
+  }
+  return c;
+}
+
+dyn::RobotState standingState(double height) {
+  dyn::RobotState s;
+  for (int j = 0; j < kNumJoints; ++j) s.q[j] = config::kStandJoint[j % kJointsPerLeg];
+  s.position = Vec3(0, 0, height);
+  return s;
+}
+
+double standHeight() {
+  double lowest = 0;
+  const Vec12 q = standingState(0).q;
+  for (int leg = 0; leg < kNumLegs; ++leg) lowest = std::fmin(lowest, kin::footInBody(leg, q.segment<3>(3 * leg)).z());
+  return -lowest;
+}
+
+Vec3 totalFootForce(const ContactReport& r) {
+  Vec3 f = Vec3::Zero();
+  for (int leg = 0; leg < kNumLegs; ++leg) f += r.foot_force_world[leg];
+  return f;
+}
+
+}  // namespace
+
+TEST(Simulator, StandingCarriesTheWeightAndStaysStill) {
+  RobotSimulator sim;
+  sim.resetStanding(0.3);
+  const ActuatorCommand hold = holdStand(80, 2);
+  const Vec3 p0 = sim.truth().position;
+  for (int i = 0; i < 1000; ++i) sim.step(hold, 1e-3);
+  const ContactReport& r = sim.contacts();
+  const Vec3 f = totalFootForce(r);
+  for (int leg = 0; leg < kNumLegs; ++leg) EXPECT_TRUE(r.foot_in_contact[leg]) << leg;
+  EXPECT_NEAR(f.z(), kWeight, 0.005 * kWeight);
+  EXPECT_LT(f.head<2>().norm(), 1e-3 * kWeight);
+  EXPECT_LT(sim.truth().v_body.norm(), 1e-4);
+  EXPECT_LT(sim.truth().omega_body.norm(), 1e-4);
+  EXPECT_LT(sim.truth().qd.norm(), 1e-3);
+  EXPECT_LT((sim.truth().position - p0).norm(), 1e-4);  // 1 s more: no creep
+  EXPECT_FALSE(r.body_contact_since_reset);
+  EXPECT_GT(r.min_friction_margin, 0.0);
+  // The body is where the kinematics says (depth of the foot springs < 1 mm).
+  EXPECT_NEAR(sim.truth().position.z(), standHeight(), 0.03);
+  // Yaw of the reset is kept: still 0.3 rad about z.
+  const Vec3 x_axis = sim.truth().orientation * Vec3::UnitX();
+  EXPECT_NEAR(std::atan2(x_axis.y(), x_axis.x()), 0.3, 1e-3);
+}
+
+TEST(Simulator, DropFromFifteenCentimetresComesToRest) {
+  RobotSimulator sim;
+  sim.reset(standingState(standHeight() + 0.15));
+  const ActuatorCommand hold = holdStand(80, 2);
+  bool touched = false;
+  for (int i = 0; i < 2000; ++i) {
+    sim.step(hold, 1e-3);
+    touched = touched || sim.contacts().foot_in_contact[0];
+  }
+  EXPECT_TRUE(touched);
+  EXPECT_LT(sim.truth().v_body.norm(), 1e-3);
+  EXPECT_LT(sim.truth().omega_body.norm(), 1e-3);
+  EXPECT_FALSE(sim.contacts().body_contact_since_reset);
+  EXPECT_NEAR(totalFootForce(sim.contacts()).z(), kWeight, 0.01 * kWeight);
+}
+
+TEST(Simulator, LimpRobotFallsOntoItsBody) {
+  RobotSimulator sim;
+  sim.reset(standingState(standHeight() + 0.05));
+  const ActuatorCommand limp{};  // all gains and torques zero
+  bool fell = false;
+  double lowest_origin = 1.0;
+  for (int i = 0; i < 2000; ++i) {
+    sim.step(limp, 1e-3);
+    fell = fell || sim.contacts().body_contact;
+    lowest_origin = std::fmin(lowest_origin, sim.truth().position.z());
+  }
+  EXPECT_TRUE(fell);
+  EXPECT_TRUE(sim.contacts().body_contact_since_reset);
+  // The trunk rests on the ground instead of passing through it: its origin
+  // stays above the ground (the box is 0.05 m below the origin).
+  EXPECT_GT(lowest_origin, 0.0);
+  EXPECT_GT(sim.contacts().body_force_world.z(), 0.0);
+  EXPECT_FALSE(sim.diverged());
+}
+
+TEST(Simulator, KeepingTheBodyOffTheGroundIsNotAFall) {
+  // Same limp drop with body forces ignored: detection still flags it.
+  SimConfig cfg;
+  cfg.body_contact_forces = false;
+  RobotSimulator sim(cfg);
+  sim.reset(standingState(standHeight() + 0.05));
+  for (int i = 0; i < 1500; ++i) sim.step(ActuatorCommand{}, 1e-3);
+  EXPECT_TRUE(sim.contacts().body_contact_since_reset);
+}
+
+// Free flight with gravity: no ground, no joint friction, no voltage
+// model, zero torque. Semi-implicit Euler is symplectic: the energy error
+// stays bounded and O(h) instead of growing; bound 1 % of the initial
+// kinetic energy at h = 0.5 ms, and halving h must roughly halve it.
+double energyDrift(double h) {
+  SimConfig cfg;
+  cfg.contacts_enabled = false;
+  cfg.joint_friction = false;
+  cfg.voltage_limit = false;
+  cfg.physics_dt = h;
+  RobotSimulator sim(cfg);
+  dyn::RobotState s = standingState(10.0);
+  s.omega_body = Vec3(1.0, -2.0, 0.5);
+  s.v_body = Vec3(0.5, 0.2, 2.0);
+  for (int j = 0; j < kNumJoints; ++j) s.qd[j] = 3.0 * std::sin(1.0 + j);
+  sim.reset(s);
+  const auto& m = sim.model();
+  const double e0 = m.kineticEnergy(sim.truth()) + m.potentialEnergy(sim.truth());
+  const double ke0 = m.kineticEnergy(sim.truth());
+  double worst = 0;
+  for (int i = 0; i < 1000; ++i) {
+    sim.step(ActuatorCommand{}, 1e-3);
+    const double e = m.kineticEnergy(sim.truth()) + m.potentialEnergy(sim.truth());
+    worst = std::fmax(worst, std::fabs(e - e0));
+  }
+  return worst / ke0;
+}
+
+TEST(Simulator, FreeFlightEnergyDriftIsBoundedAndFirstOrder) {
+  const double d1 = energyDrift(0.5e-3);
+  const double d2 = energyDrift(0.25e-3);
+  EXPECT_LT(d1, 0.01) << "relative energy error at h = 0.5 ms";
+  EXPECT_LT(d2, 0.7 * d1) << "halving h must shrink the error (first-order method)";
+  EXPECT_GT(d1, 0.0);
+}
+
+TEST(Simulator, ImuAtRestAndFreeFall) {
+  RobotSimulator sim;
+  sim.resetStanding();
+  const ActuatorCommand hold = holdStand(80, 2);
+  for (int i = 0; i < 200; ++i) sim.step(hold, 1e-3);
+  const SensorData d = sim.sensors();
+  EXPECT_NEAR((d.imu.accel - Vec3(0, 0, 9.81)).norm(), 0.0, 5e-3);
+  EXPECT_LT(d.imu.gyro.norm(), 1e-4);
+  EXPECT_NEAR(d.time, 0.2, 1e-12);
+  // Joint sensors: the standing PD's measured torque balances the load
+  // (knees push, so nonzero), and q is the truth.
+  EXPECT_TRUE(d.joints.q == sim.truth().q);
+  EXPECT_GT(std::fabs(d.joints.tau[2]), 0.5);
+
+  // A robot placed at a known attitude, in free fall (no ground), at rest:
+  // the IMU reports that quaternion and zero specific force.
+  SimConfig cfg;
+  cfg.contacts_enabled = false;
+  RobotSimulator fall(cfg);
+  dyn::RobotState s = standingState(5.0);
+  const Quat q = Quat(Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized()));
+  s.orientation = q;
+  fall.reset(s);
+  EXPECT_NEAR((fall.sensors().imu.orientation.coeffs() - q.coeffs()).norm(), 0.0, 1e-15);
+  fall.step(ActuatorCommand{}, 1e-3);
+  const ImuSample imu = fall.sensors().imu;
+  EXPECT_NEAR(std::fabs(imu.orientation.dot(q)), 1.0, 1e-12);  // no rotation started
+  EXPECT_LT(imu.accel.norm(), 1e-9);
+  EXPECT_NEAR(fall.truth().v_body.norm(), 9.81e-3, 1e-9);  // fell at g for 1 ms
+}
+
+TEST(Simulator, SameInputsGiveBitIdenticalStates) {
+  SimConfig cfg;
+  cfg.imu.gyro_noise_std = 0.01;
+  cfg.imu.accel_noise_std = 0.1;
+  RobotSimulator a(cfg), b(cfg);
+  a.resetStanding();
+  b.resetStanding();
+  for (int i = 0; i < 800; ++i) {
+    ActuatorCommand c = holdStand(60, 1.5);
+    for (int j = 0; j < kNumJoints; ++j) c.joint[j].q_ref += 0.3 * std::sin(0.02 * i + j);
+    c.joint[2].tau_ff = (i > 300 && i < 400) ? 20.0 : 0.0;
+    a.step(c, 1e-3);
+    b.step(c, 1e-3);
+  }
+  const dyn::RobotState &sa = a.truth(), &sb = b.truth();
+  EXPECT_TRUE(sa.q == sb.q && sa.qd == sb.qd && sa.position == sb.position && sa.v_body == sb.v_body &&
+              sa.omega_body == sb.omega_body && sa.orientation.coeffs() == sb.orientation.coeffs());
+  const SensorData da = a.sensors(), db = b.sensors();
+  EXPECT_TRUE(da.imu.accel == db.imu.accel && da.imu.gyro == db.imu.gyro && da.joints.tau == db.joints.tau);
+  // And the run did something: the legs moved.
+  EXPECT_GT(sa.qd.norm(), 0.01);
+}
+
+TEST(Simulator, BadInputIsHandled) {
+  RobotSimulator sim;
+  sim.resetStanding();
+  ActuatorCommand c = holdStand(80, 2);
+  c.joint[4].kp = std::nan("");
+  const double t0 = sim.time();
+  sim.step(c, 1e-3);
+  EXPECT_TRUE(sim.truth().q.allFinite());
+  EXPECT_EQ(sim.sensors().joints.tau[4], 0.0);  // that motor is off
+  sim.step(c, -1.0);                            // ignored
+  sim.step(c, std::nan(""));
+  EXPECT_EQ(sim.time(), t0 + 1e-3);
+}
