@@ -10,6 +10,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "drivers/can/socketcan_bus.hpp"
@@ -178,4 +179,30 @@ TEST(SocketCan, VcanErrorFramesSetStateAndCounters) {
   EXPECT_EQ(g.id, 0x040u);
   EXPECT_EQ(rx2.counters().frames_in, 0u);  // error frames are not data frames
   ::close(raw);
+}
+
+// The VM script (tests/unit/can_bus/run_in_vm.sh) also creates vcan1 (left
+// down) and vcan2 (up, deleted by the test). Elsewhere these skip.
+TEST(SocketCan, VcanDownInterfaceIsReported) {
+  SKIP_WITHOUT_SOCKETCAN();
+  SocketCanBus bus("vcan1", FilterList::all());
+  const Status s = bus.open();
+  if (s == Status::kNoDevice) GTEST_SKIP() << "no vcan1 (created down by run_in_vm.sh)";
+  EXPECT_EQ(s, Status::kNetDown);
+  EXPECT_TRUE(contains(bus.lastError(), "vcan1")) << bus.lastError();
+  EXPECT_TRUE(contains(bus.lastError(), "interface is down")) << bus.lastError();
+}
+
+TEST(SocketCan, VcanRemovedWhileOpenStopsTheBus) {
+  SKIP_WITHOUT_SOCKETCAN();
+  SocketCanBus bus("vcan2", FilterList::all());
+  const Status s = bus.open();
+  if (s == Status::kNoDevice || s == Status::kNetDown) GTEST_SKIP() << "no vcan2 up (created by run_in_vm.sh)";
+  ASSERT_EQ(s, Status::kOk) << bus.lastError();
+  ASSERT_EQ(std::system("ip link del dev vcan2"), 0);
+  EXPECT_EQ(bus.poll(0, 1'000'000'000), PollResult::kDown);
+  EXPECT_EQ(bus.state(), BusState::kStopped);
+  EXPECT_TRUE(contains(bus.lastError(), "vcan2")) << bus.lastError();
+  EXPECT_TRUE(contains(bus.lastError(), "ENODEV")) << bus.lastError();
+  EXPECT_GE(bus.counters().io_errors, 1u);
 }
