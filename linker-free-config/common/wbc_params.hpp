@@ -17,10 +17,11 @@ struct WbcParams {
   double kp_ori[3];   // 1/s^2
   double kd_ori[3];   // 1/s
   // QP weights: delta_fb (angular x y z, linear x y z; (rad/s^2)^-2, (m/s^2)^-2)
-  // and f - f_ref (per force component, N^-2). The ratio (~1e6) makes the
+  // and f - f_ref (per force component, N^-2). The ratio (1e7) makes the
   // commanded base acceleration a soft high priority: delta_fb only becomes
   // non-zero when the friction pyramid or the normal-force bounds forbid the
-  // forces that would realise it; f_ref only resolves the force redundancy.
+  // forces that would realise it; f_ref only resolves the force redundancy
+  // (standing: delta_fb ~ 4e-7, the weight carried to 4e-10 relative).
   double w_delta[6];
   double w_force;
   // Contact model: friction pyramid |f_x|, |f_y| <= mu f_z and f_min <= f_z <= f_max (N).
@@ -55,7 +56,7 @@ inline constexpr WbcParams kWbc{
     {150.0, 150.0, 60.0},
     {20.0, 20.0, 12.0},
     {1.0, 1.0, 1.0, 1.0, 1.0, 1.0},
-    1e-6,
+    1e-7,
     0.5,
     5.0,
     250.0,
