@@ -108,7 +108,18 @@ check "reading went on after the error" test "$(wc -l <"$tmp/out.log")" -eq 2
 "$bin" cat --stop-on-error "$tmp/bad.log" >"$tmp/out2.log" 2>/dev/null; rc=$?
 check "--stop-on-error stops" test "$rc" -eq 1 -a "$(wc -l <"$tmp/out2.log")" -eq 1
 
-# 7. Usage errors.
+# 7. Constant memory: 1e6 lines (~48 MB) through a pipe use no more memory
+# than 1000 lines, and come out unchanged.
+gen() { awk -v n="$1" 'BEGIN{for(k=0;k<n;k++) printf "(%010d.%06d) can%d %03X#%016X\n", 1700000000+int(k/1000), k%1000000, k%4, k%2048, k}'; }
+check "1e6 lines through a pipe unchanged" cmp -s <(gen 1000000) <(gen 1000000 | "$bin" cat -)
+if [ -x /usr/bin/time ]; then
+  small=$(gen 1000 | /usr/bin/time -f %M "$bin" cat - 2>&1 >/dev/null)
+  large=$(gen 1000000 | /usr/bin/time -f %M "$bin" cat - 2>&1 >/dev/null)
+  echo "max RSS: 1000 lines ${small} kB, 1e6 lines ${large} kB"
+  check "max RSS does not grow with the file (< 1 MB more)" test $((large - small)) -lt 1024
+fi
+
+# 8. Usage errors.
 "$bin" --help | grep -q '^usage: canlog'; check "--help" test $? -eq 0
 "$bin" frobnicate x 2>/dev/null; check "unknown command: exit 2" test $? -eq 2
 "$bin" cat "$tmp/missing.log" 2>"$tmp/e2.txt"; rc=$?
