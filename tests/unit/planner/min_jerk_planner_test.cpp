@@ -318,6 +318,19 @@ TEST(MinJerkPlanner, AllocateTimesIsValidForNonFiniteInput) {
   EXPECT_LE(t.T[3], config::kPlanner.t_max);
 }
 
+TEST(MinJerkPlanner, NoEigenHeapUseInPlanOrEvaluate) {
+  // With EIGEN_RUNTIME_NO_MALLOC an Eigen allocation would assert here.
+  std::mt19937_64 rng(19);
+  const PlanRequest r = plan_test::randomTable1Request(rng);
+  MinJerkTrajectory tr;
+  TrajectorySample s;
+  Eigen::internal::set_is_malloc_allowed(false);
+  const PlanStatus st = plan(r, config::kPlanner, tr);
+  evaluate(tr, 0.1, s);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(st, PlanStatus::kOk);
+}
+
 TEST(MinJerkPlanner, Table1PushesStayUnderHalfASecond) {
   std::mt19937_64 rng(18);
   double longest = 0.0;
