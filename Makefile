@@ -58,11 +58,16 @@ STRICT_FLAGS := -fno-exceptions -fno-rtti -fno-threadsafe-statics \
 LOOSE_FLAGS := -Wall -Wextra -Wshadow -Werror
 RELEASE_FLAGS := -O3 $(MARCH) -DNDEBUG -g
 CHECK_FLAGS := -O1 $(MARCH) -g -fno-omit-frame-pointer
+# Instruction counts (valgrind --tool=callgrind) come from a separate build:
+# valgrind 3.19 cannot decode AVX-512, which -march=native emits on this
+# machine, and the peers' counts quoted in the issues were taken at
+# -O2 -march=x86-64-v3.
+CALLGRIND_FLAGS := -O2 -march=x86-64-v3 -DNDEBUG -g
 STRICT_DIRS := control/% drivers/% hil/% firmware/% platform/%
 
 flags_for = $(COMMON_FLAGS) \
   $(if $(filter $(STRICT_DIRS),$(1)),$(STRICT_FLAGS),$(LOOSE_FLAGS)) \
-  $(if $(findstring /check/,$(2)),$(CHECK_FLAGS),$(RELEASE_FLAGS))
+  $(if $(findstring /check/,$(2)),$(CHECK_FLAGS),$(if $(findstring /callgrind/,$(2)),$(CALLGRIND_FLAGS),$(RELEASE_FLAGS)))
 
 LDLIBS_COMMON := -lpthread -lutil
 
@@ -88,7 +93,7 @@ $(call lib_path,$(1),$(2)): $(call module_objs,$(1),$(2))
 	@rm -f $$@
 	$(Q)ar rcs $$@ $$^
 endef
-$(foreach m,$(MODULES),$(foreach x,release check,$(eval $(call MODULE_RULES,$(m),$(x)))))
+$(foreach m,$(MODULES),$(foreach x,release check callgrind,$(eval $(call MODULE_RULES,$(m),$(x)))))
 
 # libs a tool/test dir links: the modules named in its LIBS file that have
 # sources (header-only modules need no library).
@@ -105,6 +110,10 @@ $(OBJROOT)/check/%.o: %.cpp | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX  $< [$(CONFIG) check]")
 	$(Q)$(CXX) $(call flags_for,$<,$@) -c $< -o $@
+$(OBJROOT)/callgrind/%.o: %.cpp | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	@$(if $(Q),echo "  CXX  $< [$(CONFIG) callgrind]")
+	$(Q)$(CXX) $(call flags_for,$<,$@) -c $< -o $@
 
 # Binaries of build/bin belong to one CONFIG at a time: relink when it changes.
 CONFIG_STAMP := $(BIN)/.config
@@ -112,6 +121,18 @@ $(CONFIG_STAMP): FORCE
 	@mkdir -p $(@D)
 	@echo $(CONFIG) | cmp -s - $@ || echo $(CONFIG) > $@
 FORCE:
+
+# ----------------------------------------------------- C library ----------
+# build/lib/libomnileap.a: every control/ module (release) behind the C
+# interface control/capi/omnileap_c.h, for other simulators and bridges.
+CONTROL_MODULES := $(filter control/%,$(MODULES))
+OMNILEAP_LIB := $(B)/lib/libomnileap.a
+$(OMNILEAP_LIB): $(foreach m,$(CONTROL_MODULES),$(call module_objs,$(m),release)) $(CONFIG_STAMP)
+	@mkdir -p $(@D)
+	@rm -f $@
+	@$(if $(Q),echo "  AR   $@")
+	$(Q)ar rcs $@ $(filter %.o,$^)
+lib: $(OMNILEAP_LIB)
 
 # --------------------------------------------------------------- tools ----
 TOOL_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tools/*/*.cpp))))
@@ -142,6 +163,7 @@ $(foreach d,$(TEST_DIRS),$(eval $(call TEST_RULES,$(d))))
 # tests/bench/<name>/*.cpp -> one benchmark binary each (release mode).
 BENCH_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/bench/*/*.cpp))))
 BENCHES := $(foreach d,$(BENCH_DIRS),$(BENCHBIN)/$(notdir $(d)))
+CALLGRIND_BENCHES := $(foreach d,$(BENCH_DIRS),$(B)/bench/callgrind-bin/$(notdir $(d)))
 define BENCH_RULES
 $(BENCHBIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/release/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),release)
 	@mkdir -p $$(@D)
@@ -149,6 +171,13 @@ $(BENCHBIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/release/%.o,$(wildcard $
 	$(Q)$(CXX) $(RELEASE_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON)
 endef
 $(foreach d,$(BENCH_DIRS),$(eval $(call BENCH_RULES,$(d))))
+define CALLGRIND_BENCH_RULES
+$(B)/bench/callgrind-bin/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/callgrind/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),callgrind)
+	@mkdir -p $$(@D)
+	@$(if $(Q),echo "  LD   $$@")
+	$(Q)$(CXX) $(CALLGRIND_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON)
+endef
+$(foreach d,$(BENCH_DIRS),$(eval $(call CALLGRIND_BENCH_RULES,$(d))))
 
 # Extra rules that belong to one part of the tree (fuzz targets, plots, ...).
 -include $(wildcard tests/*/rules.mk tools/*/rules.mk hil/*/rules.mk)
@@ -158,7 +187,7 @@ $(foreach d,$(BENCH_DIRS),$(eval $(call BENCH_RULES,$(d))))
 # is parameterised by the config and not by constants.
 SECOND_CONFIG := mini_cheetah_24nm
 
-all: $(TOOLS) $(TESTS) $(BENCHES)
+all: $(OMNILEAP_LIB) $(TOOLS) $(TESTS) $(BENCHES)
 
 tools: $(TOOLS)
 tests-build: $(TESTS) $(TOOLS) $(TEST_EXTRA_DEPS)
@@ -171,7 +200,7 @@ test: tests-build
 SECOND_CONFIG_GROUPS := config kinematics
 second-config-tests: $(filter $(addprefix $(TESTBIN)/,$(SECOND_CONFIG_GROUPS)),$(TESTS))
 
-bench: $(BENCHES) $(TOOLS) $(BENCH_EXTRA_DEPS)
+bench: $(BENCHES) $(CALLGRIND_BENCHES) $(TOOLS) $(BENCH_EXTRA_DEPS)
 	@bash tests/bench/run_bench.sh
 
 run: $(TOOLS)
@@ -180,7 +209,7 @@ run: $(TOOLS)
 clean:
 	rm -rf $(B)
 
-.PHONY: all tools tests-build test second-config-tests bench run clean deps fuzz FORCE
+.PHONY: all lib tools tests-build test second-config-tests bench run clean deps fuzz FORCE
 
 DEPFILES := $(shell find $(B)/obj -name '*.d' 2>/dev/null)
 -include $(DEPFILES)

@@ -16,16 +16,19 @@ for bin in "$out"/bin/*; do
   $pin "$bin" --out "$out/parts/$name.json" || echo "bench $name FAILED (exit $?)"
 done
 if command -v valgrind >/dev/null; then
-  echo "== instructions per call (valgrind --tool=callgrind, difference of two runs / reps)"
+  echo "== instructions per call (valgrind --tool=callgrind on the -O2 -march=x86-64-v3 build,"
+  echo "   difference of a run with 0 and with R calls, divided by R)"
   reps=200
-  for bin in "$out"/bin/*; do
+  for bin in "$out"/callgrind-bin/*; do
     [ -x "$bin" ] || continue
     name=$(basename "$bin")
     for stage in $("$bin" --list-instr 2>/dev/null); do
       ir() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" --instr "$stage" --reps "$1" 2>&1 |
-             awk '/Collected :/{print $NF}'; }
+             awk '/Collected :/{print $NF} /SIGILL|unhandled instruction/{print "sigill"; exit}' | tail -n 1; }
       a=$(ir 0); b=$(ir $reps)
-      if [ -n "$a" ] && [ -n "$b" ]; then
+      if [ "$a" = sigill ] || [ "$b" = sigill ]; then
+        echo "  $stage: valgrind cannot run this binary (unsupported instruction)"
+      elif [ -n "$a" ] && [ -n "$b" ]; then
         per=$(( (b - a) / reps ))
         printf '  %-22s %8d instructions per call\n' "$stage" "$per"
         echo "$stage $per" >> "$out/instr/$name.txt"

@@ -1,0 +1,94 @@
+/* omnileap C interface: drive the jump controller from any simulator
+ * (MuJoCo, Gazebo, Isaac, your own) or robot bridge, once every 1 ms.
+ *
+ * Link build/lib/libomnileap.a (C++17 inside: link with g++ or add -lstdc++ -lm).
+ * No heap: the caller provides the controller's storage (omnileap_storage_size()
+ * bytes aligned to omnileap_storage_align()), e.g. a static buffer.
+ *
+ * Conventions (the same as on the robot's CAN bus):
+ *  - Joint order: index = 3 * leg + joint; legs 0 FR, 1 FL, 2 RR, 3 RL;
+ *    joints 0 abad, 1 hip, 2 knee.
+ *  - Joint zero: leg straight down. Signs: abad turns about the body +x axis;
+ *    hip and knee turn about the body -y axis, so a positive hip angle swings
+ *    the foot forward and a positive knee angle folds the lower leg forward.
+ *    Standing is (abad, hip, knee) = (0, -0.8, 1.6) rad, body ~0.28 m high.
+ *  - Frames: world x forward, y left, z up, gravity (0, 0, -9.81). Body frame
+ *    at the centre of the four abad joints, x forward, y left, z up.
+ *  - IMU: quat_wxyz rotates body vectors into the world (v_w = q v_b q*);
+ *    gyro in rad/s in the body frame; accel = specific force in the body
+ *    frame in m/s^2 (reads +9.81 on z when level and at rest).
+ *  - Units SI: rad, rad/s, N m, s. tau is the measured joint torque.
+ *  - Command per joint, as the Mini Cheetah motor controller runs it:
+ *    tau = kp (q_ref - q) + kd (qd_ref - qd) + tau_ff, with tau_ff clamped to
+ *    the configured joint torque limit and never NaN.
+ */
+#ifndef OMNILEAP_C_H
+#define OMNILEAP_C_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define OMNILEAP_NUM_JOINTS 12
+
+typedef struct {
+  double time;                       /* s, monotonic */
+  double q[OMNILEAP_NUM_JOINTS];     /* rad */
+  double qd[OMNILEAP_NUM_JOINTS];    /* rad/s */
+  double tau[OMNILEAP_NUM_JOINTS];   /* N m, measured */
+  double quat_wxyz[4];
+  double gyro[3];
+  double accel[3];
+} omnileap_sensors;
+
+typedef struct {
+  double q_ref, qd_ref, kp, kd, tau_ff;
+} omnileap_joint_command;
+
+typedef struct {
+  omnileap_joint_command joint[OMNILEAP_NUM_JOINTS];
+} omnileap_command;
+
+enum {
+  OMNILEAP_PHASE_STAND = 0,
+  OMNILEAP_PHASE_PREPARE = 1,
+  OMNILEAP_PHASE_PUSH = 2,
+  OMNILEAP_PHASE_FLIGHT = 3,
+  OMNILEAP_PHASE_LANDING = 4,
+  OMNILEAP_PHASE_SAFE = 5
+};
+
+typedef struct {
+  int phase;            /* OMNILEAP_PHASE_* */
+  int safe_reason;      /* 0 = none; see omnileap_safe_reason_name() */
+  int command_clamped;  /* the last jump command was clamped into Table I's box */
+  int jumps_started;
+  int jumps_landed;
+  double p_est[3];      /* estimated body position, world, m */
+  double v_est[3];      /* estimated body velocity, world, m/s */
+} omnileap_status;
+
+typedef struct omnileap_controller omnileap_controller;
+
+size_t omnileap_storage_size(void);
+size_t omnileap_storage_align(void);
+/* Builds a controller in the caller's storage; NULL if too small or misaligned. */
+omnileap_controller* omnileap_create(void* storage, size_t size);
+/* Starts standing at the current pose, body at (x, y) of the world; leaves SAFE. */
+void omnileap_reset(omnileap_controller* c, const omnileap_sensors* s, double x, double y);
+/* A jump: direction (rad, 0 = forward, body frame), distance (m), yaw (rad).
+ * Returns 1 when accepted (only while standing), 0 otherwise. */
+int omnileap_jump(omnileap_controller* c, double direction_rad, double distance_m, double yaw_rad);
+/* One 1 ms tick: sensors in, actuator command out. Returns the phase. */
+int omnileap_tick(omnileap_controller* c, const omnileap_sensors* s, omnileap_command* out);
+void omnileap_get_status(const omnileap_controller* c, omnileap_status* out);
+const char* omnileap_phase_name(int phase);
+const char* omnileap_safe_reason_name(int reason);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* OMNILEAP_C_H */
