@@ -54,13 +54,13 @@ struct Rig {
   FilterList filters;
 };
 
-// Alternates emulator pumps and non-waiting bus polls until `want` frames
-// were received or `max_rounds` passed.
+// Alternates emulator pumps and short bus polls (0.2 ms: the pty hands data
+// over asynchronously) until `want` frames were received or `max_rounds` passed.
 int pumpAndReceive(SlcanAdapterEmulator& emu, SlcanBus& bus, CanFrame* out, int want, int max_rounds = 20000) {
   int got = 0;
   for (int i = 0; i < max_rounds && got < want; ++i) {
     emu.pump();
-    bus.poll(0, 0);
+    bus.poll(0, 200000);
     while (got < want && bus.receive(out[got])) ++got;
   }
   return got;
@@ -91,16 +91,18 @@ TEST(SlcanPty, HostFramesReachTheCanSideAndAreAcked) {
   rtr.rtr = true;
   const CanFrame sent[] = {mk(0x001, 8, 1), mk(0x000, 0, 0), mk(0x1ABCDEF0, 5, 7, true), rtr};
   for (const CanFrame& f : sent) ASSERT_TRUE(accepted(bus.send(f))) << bus.lastError();
-  emu.pumpAll();
-  for (const CanFrame& f : sent) {
-    CanFrame g;
-    ASSERT_TRUE(emu.canReceive(g));
-    EXPECT_TRUE(g.sameContent(f));
+  CanFrame rx[5];
+  int n = 0;
+  for (int i = 0; i < 5000 && n < 4; ++i) {
+    emu.pump();
+    while (n < 5 && emu.canReceive(rx[n])) ++n;
+    if (n < 4) std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
+  ASSERT_EQ(n, 4);
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(rx[i].sameContent(sent[i])) << i;
   CanFrame g;
-  EXPECT_FALSE(emu.canReceive(g));
   // The z/Z acks come back; no frames, nothing malformed.
-  for (int i = 0; i < 100 && bus.slcanCounters().tx_acks < 4; ++i) {
+  for (int i = 0; i < 2000 && bus.slcanCounters().tx_acks < 4; ++i) {
     emu.pump();
     bus.poll(0, 1000000);
   }
@@ -269,7 +271,7 @@ TEST(SlcanPty, FullTtyKeepsBytesAndLosesNoAcceptedFrame) {
   bool in_order = true;
   for (int round = 0; round < 100000 && arrived < accepted_frames; ++round) {
     emu.pump();
-    bus.poll(0, 0);
+    bus.poll(0, 100000);
     CanFrame g;
     while (emu.canReceive(g)) {
       in_order = in_order && g.id == (arrived & 0x7FF) && g.data[0] == uint8_t(arrived);
