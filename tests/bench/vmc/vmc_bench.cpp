@@ -1,0 +1,124 @@
+// Benchmark of the virtual model controller over random Table I-like push
+// states (four feet in contact around the stance posture, attitude within
+// +-15 deg, references a few cm / deg / tenths of m/s away).
+//   vmc_tick          one VirtualModelController::compute (CoM/attitude PD,
+//                     kinematics, QP build, QP solve, torques), timed per call
+//   vmc_tick_batched  the same, per-call mean over batches of 100
+//   vmc_qp_share      the QP solve alone on the problems vmc_tick built
+//   planner_plus_vmc  plan::plan on a random Table I request + one evaluate
+//                     at a random t + one vmc tick tracking that sample
+// vmc_tick and planner_plus_vmc are registered for callgrind counts.
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "control/planner/min_jerk_planner.hpp"
+#include "control/vmc/virtual_model_controller.hpp"
+#include "tests/bench/common/bench_harness.hpp"
+#include "tests/unit/vmc/vmc_test_util.hpp"
+
+using namespace omnileap;
+namespace plan = omnileap::plan;
+
+namespace {
+
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+// Start near standing; take-off state from the Table I box relative to it.
+plan::PlanRequest randomRequest(std::mt19937_64& rng, const vmc::VmcInput& in) {
+  const auto& k = config::kTakeoff;
+  plan::PlanRequest r;
+  r.p0 = in.body.p;
+  r.v0 = Vec3(uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.2, 0.2));
+  r.a0 = Vec3(uniform(rng, -2.0, 2.0), uniform(rng, -2.0, 2.0), uniform(rng, -2.0, 2.0));
+  r.p_end = r.p0 + Vec3(uniform(rng, k.p_min.x, k.p_max.x), uniform(rng, k.p_min.y, k.p_max.y),
+                        uniform(rng, k.p_min.z, k.p_max.z));
+  r.v_end = Vec3(uniform(rng, k.v_min.x, k.v_max.x), uniform(rng, k.v_min.y, k.v_max.y),
+                 uniform(rng, k.v_min.z, k.v_max.z));
+  r.a_end = Vec3(uniform(rng, k.a_min.x, k.a_max.x), uniform(rng, k.a_min.y, k.a_max.y),
+                 uniform(rng, k.a_min.z, k.a_max.z));
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bench::Runner run("control", argc, argv);
+  const size_t n = run.count(100000);
+
+  vmc_test::Rng gen(20240601);
+  std::mt19937_64 rng(7);
+  std::vector<vmc::VmcInput> in(n);
+  std::vector<plan::PlanRequest> req(n);
+  std::vector<double> t_eval(n);
+  for (size_t i = 0; i < n; ++i) {
+    in[i] = vmc_test::randomInput(gen, 1.0);
+    req[i] = randomRequest(rng, in[i]);
+  }
+  {
+    plan::MinJerkTrajectory tr;
+    for (size_t i = 0; i < n; ++i) {
+      plan::plan(req[i], config::kPlanner, tr);
+      t_eval[i] = uniform(rng, 0.0, tr.times.T[3]);
+    }
+  }
+
+  vmc::VirtualModelController vmc;
+  vmc::VmcOutput out;
+  auto tick = [&](size_t i) {
+    vmc.compute(in[i % n], out);
+    bench::doNotOptimize(out.tau);
+  };
+  plan::MinJerkTrajectory traj;
+  plan::TrajectorySample sample;
+  vmc::VmcInput tracked;
+  auto plan_and_tick = [&](size_t i) {
+    const size_t k = i % n;
+    plan::plan(req[k], config::kPlanner, traj);
+    plan::evaluate(traj, t_eval[k], sample);
+    tracked = in[k];
+    tracked.ref.p = sample.p;
+    tracked.ref.v = sample.v;
+    vmc.compute(tracked, out);
+    bench::doNotOptimize(out.tau);
+  };
+  run.instrStage("vmc_tick", tick);
+  run.instrStage("planner_plus_vmc", plan_and_tick);
+  if (run.handleInstrModes()) return 0;
+
+  // Outcome statistics, and the built problems for the QP-alone stage.
+  std::vector<vmc::GrfQpProblem> problems;
+  problems.reserve(n);
+  size_t fallback = 0, bad = 0;
+  double iters = 0;
+  int max_iters = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const vmc::VmcStatus s = vmc.compute(in[i], out);
+    if (s == vmc::VmcStatus::kQpFallback) ++fallback;
+    if (s == vmc::VmcStatus::kBadInput) ++bad;
+    iters += out.qp_iterations;
+    max_iters = std::max(max_iters, out.qp_iterations);
+    problems.push_back(vmc.lastProblem());
+  }
+  if (bad) {
+    std::fprintf(stderr, "vmc rejected %zu of %zu random states as bad input\n", bad, n);
+    return 1;
+  }
+  std::printf("vmc over %zu random push states: %zu QP fallbacks, mean %.2f / max %d QP iterations\n", n,
+              fallback, iters / double(n), max_iters);
+
+  run.record("vmc_tick", bench::timeEach(n, tick));
+  run.record("vmc_tick_batched", bench::timeBatched(n / 100, 100, tick));
+  qp::DenseQpSolver<vmc::kGrfVars, vmc::kGrfRows> solver;
+  vmc::GrfQpSolution sol;
+  run.record("vmc_qp_share", bench::timeEach(n, [&](size_t i) {
+    solver.solve(problems[i % n], sol);
+    bench::doNotOptimize(sol.x);
+  }));
+  run.record("planner_plus_vmc", bench::timeEach(n, plan_and_tick));
+  run.recordValue("vmc_qp_fallback_fraction", double(fallback) / double(n));
+  run.recordValue("vmc_qp_mean_iterations", iters / double(n));
+  return 0;
+}
