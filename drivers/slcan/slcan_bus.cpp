@@ -100,6 +100,7 @@ SlcanBus::Answer SlcanBus::command(const char* cmd) {
   const int64_t t = int64_t(options_.answer_timeout_ms) * 1000000LL;
   WaitTime left = waitTime(0, t);
   for (;;) {
+    rx_.clear();  // frames before our "O" are not the caller's; keep room to read the answer
     if (!readInput()) return Answer::kDown;
     if (last_answer_ == slcan::EventKind::kOk || last_answer_ == slcan::EventKind::kText) return Answer::kOk;
     if (last_answer_ == slcan::EventKind::kError) return Answer::kError;
@@ -175,8 +176,9 @@ Status SlcanBus::open() {
   }
   {
     WaitTime left = waitTime(0, int64_t(options_.answer_timeout_ms) * 1000000LL);
-    while (readInput() && (left.sec > 0 || left.nsec > 0) && waitReadable(fd_, left) > 0) {
-    }
+    // Frames from an adapter left open by an earlier process are discarded
+    // (rx_.clear()), so the rx queue never stops the draining.
+    while (readInput() && (left.sec > 0 || left.nsec > 0) && waitReadable(fd_, left) > 0) rx_.clear();
     if (fd_ < 0) return Status::kNetDown;
   }
   if (command("C\r") == Answer::kDown) return Status::kNetDown;

@@ -328,3 +328,22 @@ TEST(SlcanPty, OpenErrorsNameTheDevice) {
   EXPECT_TRUE(contains(badrate.lastError(), "S9")) << badrate.lastError();
   EXPECT_EQ(badrate.send(mk(1, 0, 0)), Status::kNetDown);
 }
+
+TEST(SlcanPty, OpenDiscardsTrafficOfAnAdapterLeftStreaming) {
+  SlcanAdapterEmulator emu;
+  ASSERT_TRUE(emu.start());
+  // 200 frames already in flight from an earlier session (more than the rx queue holds).
+  for (int i = 0; i < 200; ++i) ASSERT_TRUE(emu.injectRaw("t0016112233445566\r", 18));
+  SlcanBus bus(emu.slavePath());
+  ASSERT_EQ(openWith(bus, emu), Status::kOk) << bus.lastError();
+  EXPECT_TRUE(emu.channelOpen());
+  CanFrame g;
+  int stale = 0;
+  while (bus.receive(g)) ++stale;
+  EXPECT_EQ(stale, 0);
+  // Traffic after the open is delivered.
+  ASSERT_TRUE(emu.canSend(mk(0x2, 1, 1)));
+  CanFrame got[1];
+  ASSERT_EQ(pumpAndReceive(emu, bus, got, 1), 1);
+  EXPECT_EQ(got[0].id, 0x2u);
+}
