@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "control/kinematics/leg_kinematics.hpp"
+#include "control/wbc/foot_terms.hpp"
 #include "control/wbc/force_qp.hpp"
 #include "control/wbc/task_acceleration.hpp"
 
@@ -70,17 +71,16 @@ WbcStatus LandingWbc::compute(const WbcInput& in, WbcOutput& out) {
 
   model_.massMatrix(s, H_);
   model_.biasForces(s, c_);
-  dyn::VecV v;
-  v << s.omega_body, s.v_body, s.qd;
 
   // 1. Task accelerations.
   dyn::VecV& vdot_cmd = out.vdot_cmd;
   vdot_cmd.head<6>() = baseTaskAcceleration(s, R, in.ref.p, in.ref.v, in.ref.yaw, baseTaskGains(p));
+  Vec3 Jdot_v[kNumLegs];
+  feet_.compute(s, R, J_, Jdot_v);
   for (int i = 0; i < kNumLegs; ++i) {
-    model_.footJacobian(s, i, J_[i]);
     Vec3 qdd = Vec3::Zero();
     if (in.contact[i]) {
-      const Vec3 rhs = -(model_.footBiasAcceleration(s, i) + J_[i].leftCols<6>() * vdot_cmd.head<6>());
+      const Vec3 rhs = -(Jdot_v[i] + J_[i].leftCols<6>() * vdot_cmd.head<6>());
       solveLegAcceleration(J_[i].middleCols<3>(6 + 3 * i), rhs, p.min_leg_jacobian_det, p.jacobian_damping,
                            qdd);
     }

@@ -22,6 +22,7 @@
 #include "control/common/types.hpp"
 #include "control/dynamics/robot_model.hpp"
 #include "control/qp/dense_qp.hpp"
+#include "control/wbc/foot_terms.hpp"
 #include "omnileap_config.hpp"
 
 namespace omnileap::wbc {
@@ -73,6 +74,7 @@ class LandingWbc {
  private:
   config::WbcParams params_;
   dyn::RobotModel model_;
+  FootTerms feet_;  // foot Jacobians and Jdot v, closed form (agrees with model_)
   qp::DenseQpSolver<kNumJoints, 5 * kNumLegs> solver_;
   // Per-tick work space (members: no large stack frame, no heap).
   dyn::RobotState state_;

@@ -78,3 +78,53 @@ TEST(LegAcceleration, ExactSolveAndDampedNearSingular) {
 
 }  // namespace
 }  // namespace omnileap::wbc::test
+
+#include <random>
+
+#include "control/wbc/foot_terms.hpp"
+
+namespace omnileap::wbc::test {
+namespace {
+
+// The closed-form foot terms must be the model's (an independent tree walk).
+TEST(FootTerms, AgreeWithTheRigidBodyModel) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  dyn::RobotModel m;
+  FootTerms ft;
+  for (int n = 0; n < 200; ++n) {
+    dyn::RobotState s;
+    s.orientation = Quat(Eigen::AngleAxisd(3.0 * u(rng), Vec3(u(rng), u(rng), u(rng)).normalized()));
+    s.position = Vec3(u(rng), u(rng), u(rng));
+    s.omega_body = 4.0 * Vec3(u(rng), u(rng), u(rng));
+    s.v_body = 2.0 * Vec3(u(rng), u(rng), u(rng));
+    for (int j = 0; j < kNumJoints; ++j) {
+      s.q(j) = 1.5 * u(rng);
+      s.qd(j) = 15.0 * u(rng);
+    }
+    const Mat3 R = s.orientation.toRotationMatrix();
+    dyn::Mat3V J[kNumLegs];
+    Vec3 a[kNumLegs];
+    ft.compute(s, R, J, a);
+    for (int i = 0; i < kNumLegs; ++i) {
+      dyn::Mat3V Jm;
+      m.footJacobian(s, i, Jm);
+      EXPECT_LT((J[i] - Jm).cwiseAbs().maxCoeff(), 1e-12) << "case " << n << " leg " << i;
+      const Vec3 am = m.footBiasAcceleration(s, i);
+      EXPECT_LT((a[i] - am).norm(), 1e-11 * std::max(1.0, am.norm())) << "case " << n << " leg " << i;
+    }
+  }
+}
+
+// a_leg by central differences of the closed-form foot velocity J_leg(q) qd
+// along q(t) = q + qd t (qdd = 0): d/dt (J qd) = a_leg.
+TEST(FootTerms, LegBiasAccelerationIsTheDerivativeOfTheFootVelocity) {
+  const kin::LegParams p = kin::legParams(1);
+  const Vec3 q(0.3, -0.9, 1.4), qd(2.0, -3.0, 5.0);
+  const double h = 1e-6;
+  const Vec3 vp = kin::footJacobian(p, q + h * qd) * qd, vm = kin::footJacobian(p, q - h * qd) * qd;
+  EXPECT_LT(((vp - vm) / (2 * h) - FootTerms::legBiasAcceleration(p, q, qd)).norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace omnileap::wbc::test

@@ -1,0 +1,53 @@
+#include "control/wbc/foot_terms.hpp"
+
+#include <cmath>
+
+namespace omnileap::wbc {
+
+FootTerms::FootTerms() {
+  for (int i = 0; i < kNumLegs; ++i) leg_[i] = kin::legParams(i);
+}
+
+Vec3 FootTerms::legBiasAcceleration(const kin::LegParams& p, const Vec3& q, const Vec3& qd) {
+  // p = Rx(q0) u, u = (l2 s1 + l3 s12, d, -l2 c1 - l3 c12). With qdd = 0:
+  //   p'' = Rx'' u qd0^2 + 2 Rx' u' qd0 + Rx u'',
+  //   u'  = (l2 c1 qd1 + l3 c12 qd12, 0, l2 s1 qd1 + l3 s12 qd12),
+  //   u'' = (-l2 s1 qd1^2 - l3 s12 qd12^2, 0, l2 c1 qd1^2 + l3 c12 qd12^2).
+  const double s0 = std::sin(q[0]), c0 = std::cos(q[0]);
+  const double s1 = std::sin(q[1]), c1 = std::cos(q[1]);
+  const double s12 = std::sin(q[1] + q[2]), c12 = std::cos(q[1] + q[2]);
+  const double w0 = qd[0], w1 = qd[1], w12 = qd[1] + qd[2];
+  const double d = p.side * p.l1;
+  const double uy = d, uz = -p.l2 * c1 - p.l3 * c12;
+  // (u'_x never enters: the first rows of Rx' and Rx'' are zero.)
+  const double duz = p.l2 * s1 * w1 + p.l3 * s12 * w12;
+  const double ddux = -p.l2 * s1 * w1 * w1 - p.l3 * s12 * w12 * w12;
+  const double dduz = p.l2 * c1 * w1 * w1 + p.l3 * c12 * w12 * w12;
+  // Rx  = [1 0 0; 0 c -s; 0 s c], Rx' = [0 0 0; 0 -s -c; 0 c -s], Rx'' = [0 0 0; 0 -c s; 0 -s -c].
+  Vec3 a;
+  a.x() = ddux;
+  a.y() = (-c0 * uy + s0 * uz) * w0 * w0 + 2.0 * (-c0 * duz) * w0 + (-s0 * dduz);
+  a.z() = (-s0 * uy - c0 * uz) * w0 * w0 + 2.0 * (-s0 * duz) * w0 + (c0 * dduz);
+  return a;
+}
+
+void FootTerms::compute(const dyn::RobotState& s, const Mat3& R, dyn::Mat3V J[kNumLegs],
+                        Vec3 Jdot_v[kNumLegs]) const {
+  const Vec3& w = s.omega_body;
+  for (int i = 0; i < kNumLegs; ++i) {
+    const Vec3 q = s.q.segment<3>(3 * i), qd = s.qd.segment<3>(3 * i);
+    Vec3 p_leg;
+    Mat3 J_leg;
+    kin::footPositionAndJacobian(leg_[i], q, p_leg, J_leg);
+    const Vec3 p = p_leg + leg_[i].abad_location;
+    J[i].setZero();
+    J[i].leftCols<3>() = -R * skew(p);
+    J[i].middleCols<3>(3) = R;
+    J[i].middleCols<3>(6 + 3 * i) = R * J_leg;
+    const Vec3 pd = J_leg * qd;  // foot velocity relative to the body
+    const Vec3 vel = s.v_body + w.cross(p) + pd;
+    Jdot_v[i] = R * (w.cross(vel) + w.cross(pd) + legBiasAcceleration(leg_[i], q, qd));
+  }
+}
+
+}  // namespace omnileap::wbc
