@@ -15,9 +15,12 @@ namespace omnileap::spatial {
 
 inline Vec3 ang(const Vec6& m) { return m.head<3>(); }
 inline Vec3 lin(const Vec6& m) { return m.tail<3>(); }
+// Element-wise on purpose: Eigen's comma initializer with vector operands
+// assigns through dynamic-size blocks, ~10x slower here.
 inline Vec6 make6(const Vec3& a, const Vec3& l) {
   Vec6 r;
-  r << a, l;
+  r[0] = a[0], r[1] = a[1], r[2] = a[2];
+  r[3] = l[0], r[4] = l[1], r[5] = l[2];
   return r;
 }
 
