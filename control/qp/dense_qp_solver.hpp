@@ -268,7 +268,8 @@ int DenseQpSolver<N, M>::addRow(int i, int8_t side, double b, VecN& x) {
       return 1;
     }
     if (t1 == kInf && t2 == kInf) return 1;
-    if (++iter_ > max_iter_) return 2;
+    if (iter_ >= max_iter_) return 2;
+    ++iter_;
     const double t = t2 <= t1 ? t2 : t1;
     if (!dependent) x += t * z;
     for (int k = 0; k < q_; ++k) u_[k] -= t * r[k];
