@@ -13,3 +13,4 @@
 #include "common/can_params.hpp"
 #include "common/sim_params.hpp"
 #include "common/timing_params.hpp"
+#include "common/safety_params.hpp"

@@ -1,0 +1,118 @@
+#include "firmware/safety/safety_supervisor.hpp"
+
+#include <cmath>
+
+namespace omnileap::fw {
+
+const char* faultName(uint32_t bits) {
+  if (bits & kFaultMotorTimeout) return "motor reply timeout";
+  if (bits & kFaultImuStale) return "IMU stale";
+  if (bits & kFaultImuImplausible) return "IMU implausible";
+  if (bits & kFaultBusOff) return "bus-off";
+  if (bits & kFaultControllerSafe) return "controller SAFE";
+  if (bits & kFaultBadCommand) return "non-finite command";
+  return "none";
+}
+
+SafetySupervisor::SafetySupervisor(const config::SafetyParams& p, const config::JointLimits& lim)
+    : p_(p), lim_(lim) {
+  dampedCommand(out_, p_, lim_);
+}
+
+void SafetySupervisor::arm(int64_t tick) {
+  armed_ = true;
+  arm_tick_ = tick;
+}
+
+uint32_t SafetySupervisor::faultsAndWhere(const IoHealth& h, bool controller_safe, int& joint, int& bus) const {
+  uint32_t f = kFaultNone;
+  joint = -1;
+  bus = -1;
+  if (controller_safe) f |= kFaultControllerSafe;
+  // Bus-off of any bus carrying a motor or the IMU.
+  for (int b = 0; b < kIoBuses; ++b) {
+    if (!h.bus_off[b]) continue;
+    const bool used = b < config::kNumCanBuses || b == config::kImuCan.bus;
+    if (used) {
+      f |= kFaultBusOff;
+      if (bus < 0) bus = b;
+    }
+  }
+  if (!armed_) return f;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int64_t since = h.last_reply_tick[j] > arm_tick_ ? h.last_reply_tick[j] : arm_tick_;
+    if (h.tick - since > p_.motor_reply_timeout_ticks) {
+      f |= kFaultMotorTimeout;
+      if (joint < 0) joint = j;
+    }
+  }
+  const int64_t imu_since = h.last_imu_tick > arm_tick_ ? h.last_imu_tick : arm_tick_;
+  if (h.tick - imu_since > p_.imu_timeout_ticks) f |= kFaultImuStale;
+  if (h.last_imu_tick >= 0) {
+    const ImuSample& s = h.imu;
+    const double n = s.orientation.norm();
+    const bool finite = std::isfinite(n) && s.gyro.allFinite() && s.accel.allFinite();
+    if (!finite || std::fabs(n - 1.0) > p_.imu_max_quat_norm_error ||
+        s.gyro.cwiseAbs().maxCoeff() > p_.imu_max_gyro || s.accel.cwiseAbs().maxCoeff() > p_.imu_max_accel)
+      f |= kFaultImuImplausible;
+  }
+  return f;
+}
+
+uint32_t SafetySupervisor::faults(const IoHealth& h, bool controller_safe) const {
+  int j, b;
+  return faultsAndWhere(h, controller_safe, j, b);
+}
+
+void SafetySupervisor::latch(uint32_t bits, int64_t tick, int joint) {
+  if (bits == kFaultNone) return;
+  if (!safe_) {
+    safe_ = true;
+    first_cause_ = bits;
+    safe_tick_ = tick;
+    fault_joint_ = joint;
+  }
+  causes_ |= bits;
+}
+
+uint32_t SafetySupervisor::update(const IoHealth& h, bool controller_safe, const ActuatorCommand* cmd) {
+  int joint = -1, bus = -1;
+  uint32_t f = faultsAndWhere(h, controller_safe, joint, bus);
+  if (cmd) {
+    for (const JointCommand& c : cmd->joint) {
+      if (!(std::isfinite(c.q_ref) && std::isfinite(c.qd_ref) && std::isfinite(c.kp) && std::isfinite(c.kd) &&
+            std::isfinite(c.tau_ff))) {
+        f |= kFaultBadCommand;
+        break;
+      }
+    }
+  }
+  const bool was_safe = safe_;
+  latch(f, h.tick, joint);
+  if (!was_safe && safe_) fault_bus_ = bus;
+  return f;
+}
+
+const ActuatorCommand& SafetySupervisor::filter(const ActuatorCommand& in) {
+  if (safe_) {
+    dampedCommand(out_, p_, lim_);
+    limit_ = LimitReport{};
+    return out_;
+  }
+  out_ = in;
+  limit_ = limitCommand(out_, p_, lim_);
+  return out_;
+}
+
+bool SafetySupervisor::clearSafe(const IoHealth& h, bool controller_safe) {
+  if (faults(h, controller_safe) != kFaultNone) return false;
+  safe_ = false;
+  causes_ = 0;
+  first_cause_ = 0;
+  safe_tick_ = -1;
+  fault_joint_ = -1;
+  fault_bus_ = -1;
+  return true;
+}
+
+}  // namespace omnileap::fw

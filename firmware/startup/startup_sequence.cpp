@@ -1,0 +1,190 @@
+#include "firmware/startup/startup_sequence.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "drivers/actuator/actuator_bus_map.hpp"
+
+namespace omnileap::fw {
+
+const char* toString(StartupState s) {
+  switch (s) {
+    case StartupState::kIdle: return "idle";
+    case StartupState::kEnterMotorMode: return "enter motor mode";
+    case StartupState::kHold: return "zero-torque hold";
+    case StartupState::kStandUp: return "stand up";
+    case StartupState::kSettle: return "settle";
+    case StartupState::kDone: return "done";
+    case StartupState::kFault: return "fault";
+  }
+  return "?";
+}
+
+StartupSequence::StartupSequence(const config::StartupParams& p, const config::JointLimits& lim)
+    : p_(p), lim_(lim) {
+  fault_text_[0] = '\0';
+  for (int j = 0; j < kNumJoints; ++j) q_stand_[j] = config::kStandJoint[j % kJointsPerLeg];
+  for (int b = 0; b < config::kNumCanBuses; ++b) bus_count_[b] = 0;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int b = config::kCanMap.joint[j].bus;
+    if (b >= 0 && b < config::kNumCanBuses) bus_joint_[b][bus_count_[b]++] = j;
+  }
+  start();
+  state_ = StartupState::kIdle;
+}
+
+void StartupSequence::start() {
+  for (int b = 0; b < config::kNumCanBuses; ++b) {
+    bus_next_[b] = 0;
+    bus_next_tick_[b] = INT64_MIN;
+  }
+  for (int64_t& t : enter_tick_) t = -1;
+  fault_ = StartupFault::kNone;
+  fault_joint_ = -1;
+  fault_text_[0] = '\0';
+  state_ = StartupState::kEnterMotorMode;
+  first_tick_ = true;
+}
+
+void StartupSequence::enter(StartupState s, int64_t tick) {
+  state_ = s;
+  state_tick_ = tick;
+}
+
+void StartupSequence::fail(StartupFault f, int joint, int64_t tick, const char* what) {
+  fault_ = f;
+  fault_joint_ = joint;
+  const config::JointCanMap& jm = config::kCanMap.joint[joint];
+  std::snprintf(fault_text_, sizeof(fault_text_), "%s (bus %d, motor id %u): %s", actuator::jointName(joint), jm.bus,
+                jm.motor_id, what);
+  enter(StartupState::kFault, tick);
+}
+
+// Every motor whose enter frame went out must have answered within the
+// timeout of that frame, and must keep answering.
+bool StartupSequence::checkReplies(const IoHealth& h) {
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (enter_tick_[j] < 0) continue;
+    const int64_t since = h.last_reply_tick[j] > enter_tick_[j] ? h.last_reply_tick[j] : enter_tick_[j];
+    if (h.tick - since > p_.reply_timeout_ticks) {
+      char what[80];
+      if (h.last_reply_tick[j] > enter_tick_[j])
+        std::snprintf(what, sizeof(what), "replies stopped (none for %d ticks)", p_.reply_timeout_ticks);
+      else
+        std::snprintf(what, sizeof(what), "no reply within %d ticks of its enter-motor-mode frame",
+                      p_.reply_timeout_ticks);
+      fail(StartupFault::kNoReply, j, h.tick, what);
+      return false;
+    }
+  }
+  return true;
+}
+
+void StartupSequence::zeroCommand() {
+  out_.send_command = true;
+  for (JointCommand& c : out_.command.joint) c = JointCommand{};
+}
+
+void StartupSequence::pdCommand(const Vec12& q_ref, const Vec12& qd_ref) {
+  out_.send_command = true;
+  for (int j = 0; j < kNumJoints; ++j) {
+    JointCommand& c = out_.command.joint[j];
+    c.q_ref = q_ref[j];
+    c.qd_ref = qd_ref[j];
+    c.kp = p_.standup_kp;
+    c.kd = p_.standup_kd;
+    c.tau_ff = 0.0;
+  }
+}
+
+const StartupOutput& StartupSequence::tick(const IoHealth& h, const SensorData& s) {
+  out_.n_enter = 0;
+  out_.send_command = false;
+  const int64_t t = h.tick;
+  if (first_tick_ && state_ == StartupState::kEnterMotorMode) {
+    first_tick_ = false;
+    state_tick_ = t;
+  }
+  if (state_ != StartupState::kIdle && state_ != StartupState::kFault) checkReplies(h);
+
+  switch (state_) {
+    case StartupState::kIdle: break;
+    case StartupState::kEnterMotorMode: {
+      bool all_entered = true, all_replied = true;
+      for (int b = 0; b < config::kNumCanBuses; ++b) {
+        if (bus_next_[b] < bus_count_[b] && t >= bus_next_tick_[b]) {
+          const int j = bus_joint_[b][bus_next_[b]++];
+          out_.enter_joint[out_.n_enter++] = j;
+          enter_tick_[j] = t;
+          bus_next_tick_[b] = t + p_.enter_spacing_ticks;
+        }
+        if (bus_next_[b] < bus_count_[b]) all_entered = false;
+      }
+      for (int j = 0; j < kNumJoints; ++j)
+        if (enter_tick_[j] < 0 || h.last_reply_tick[j] <= enter_tick_[j]) all_replied = false;
+      zeroCommand();
+      if (all_entered && all_replied) enter(StartupState::kHold, t);
+      break;
+    }
+    case StartupState::kHold:
+      zeroCommand();
+      if (t - state_tick_ >= p_.hold_ticks) {
+        q0_ = s.joints.q;
+        for (int j = 0; j < kNumJoints; ++j) {
+          const int k = j % kJointsPerLeg;
+          if (!(q0_[j] >= lim_.q_min[k] && q0_[j] <= lim_.q_max[k])) {
+            char what[80];
+            std::snprintf(what, sizeof(what), "initial angle %.3f rad outside [%.2f, %.2f]", q0_[j], lim_.q_min[k],
+                          lim_.q_max[k]);
+            fail(StartupFault::kPostureOutOfRange, j, t, what);
+            break;
+          }
+        }
+        if (state_ == StartupState::kHold) enter(StartupState::kStandUp, t);
+      }
+      break;
+    case StartupState::kStandUp: {
+      const double u = std::fmin(1.0, double(t - state_tick_) / double(p_.standup_ticks));
+      const double sm = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+      const double dsm = 30.0 * u * u * (1.0 - u) * (1.0 - u) / (double(p_.standup_ticks) * p_.tick_period);
+      const Vec12 dq = q_stand_ - q0_;
+      pdCommand(q0_ + sm * dq, dsm * dq);
+      if (u >= 1.0) enter(StartupState::kSettle, t);
+      break;
+    }
+    case StartupState::kSettle:
+      pdCommand(q_stand_, Vec12::Zero());
+      if (t - state_tick_ >= p_.settle_ticks) {
+        int worst = -1;
+        for (int j = 0; j < kNumJoints && worst < 0; ++j)
+          if (!(std::fabs(s.joints.q[j] - q_stand_[j]) <= p_.done_max_error &&
+                std::fabs(s.joints.qd[j]) <= p_.done_max_speed))
+            worst = j;
+        if (worst >= 0) {
+          char what[96];
+          std::snprintf(what, sizeof(what), "not settled: q %.3f (stand %.3f), qd %.3f rad/s", s.joints.q[worst],
+                        q_stand_[worst], s.joints.qd[worst]);
+          fail(StartupFault::kNotSettled, worst, t, what);
+        } else {
+          enter(StartupState::kDone, t);
+        }
+      }
+      break;
+    case StartupState::kDone: pdCommand(q_stand_, Vec12::Zero()); break;
+    case StartupState::kFault: break;
+  }
+  if (state_ == StartupState::kFault) {
+    out_.n_enter = 0;
+    out_.send_command = true;
+    for (int j = 0; j < kNumJoints; ++j) {
+      JointCommand c;
+      c.kd = config::kSafety.safe_kd;  // the damped safe state, as the supervisor sends it
+      const int k = j % kJointsPerLeg;
+      c.q_ref = std::fmin(std::fmax(0.0, lim_.q_min[k]), lim_.q_max[k]);
+      out_.command.joint[j] = c;
+    }
+  }
+  return out_;
+}
+
+}  // namespace omnileap::fw

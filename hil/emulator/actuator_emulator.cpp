@@ -1,0 +1,158 @@
+#include "hil/emulator/actuator_emulator.hpp"
+
+#include "drivers/can/can_error.hpp"
+
+namespace omnileap::hil {
+
+using actuator::SpecialCommand;
+
+ActuatorEmulator::ActuatorEmulator(RobotSimulator& sim, can::CanBus* const (&buses)[kEmuBuses],
+                                   const EmulatorConfig& cfg)
+    : sim_(sim), cfg_(cfg), map_(config::kCanMap, config::kProtocol) {
+  for (int b = 0; b < kEmuBuses; ++b) bus_[b] = buses[b];
+}
+
+void ActuatorEmulator::handleFrame(int bus, const can::CanFrame& f) {
+  if (f.error || f.rtr || f.extended) {
+    ++unknown_frames_;
+    return;
+  }
+  const int j = map_.jointOf(bus, f.id);
+  if (j < 0) {
+    ++unknown_frames_;
+    return;
+  }
+  Motor& m = motor_[j];
+  m.idle_ticks = 0;  // any frame with the motor's ID resets its CAN timeout
+  ++m.pending_replies;
+  const SpecialCommand sp = actuator::specialKind(f);
+  if (sp != SpecialCommand::kNone) {
+    ++m.counters.specials;
+    if (sp == SpecialCommand::kEnterMotorMode) {
+      if (!m.motor_mode) ++m.counters.enters;
+      m.motor_mode = true;
+      m.cmd = JointCommand{};  // the board starts from a zero command
+      m.enter_tick = ticks_;
+    } else if (sp == SpecialCommand::kExitMotorMode) {
+      m.motor_mode = false;
+      m.cmd = JointCommand{};
+    } else if (sp == SpecialCommand::kSetZero) {
+      // The board stores its present reading as the new zero.
+      const SensorData s = sim_.sensors();
+      const config::JointCanMap& jm = map_.joint(j);
+      m.zero = jm.direction * (s.joints.q[j] - jm.offset) * jm.extra_ratio;
+    }
+    return;
+  }
+  JointCommand c;
+  if (f.dlc != 8 || !actuator::decodeCommand(f, map_.protocol(), c)) {
+    ++malformed_frames_;
+    return;  // the board still answers (the reply is counted above)
+  }
+  ++m.counters.commands;
+  if (m.motor_mode) m.cmd = c;  // REST mode ignores the command fields
+}
+
+void ActuatorEmulator::tick(double dt) {
+  for (int b = 0; b < kEmuBuses; ++b) {
+    if (!bus_[b]) continue;
+    can::CanFrame f;
+    while (bus_[b]->receive(f)) {
+      if (bus_off_[b]) continue;  // a bus-off bus delivers nothing
+      if (b < config::kNumCanBuses) handleFrame(b, f);
+    }
+  }
+  // CAN timeout and the joint-space command the model applies.
+  for (int j = 0; j < kNumJoints; ++j) {
+    Motor& m = motor_[j];
+    if (m.pending_replies == 0 && ++m.idle_ticks == cfg_.can_timeout_ticks && m.motor_mode) {
+      m.cmd.kp = 0.0;
+      m.cmd.kd = 0.0;
+      m.cmd.tau_ff = 0.0;
+      ++m.counters.timeouts;
+    }
+    if (!m.motor_mode) {
+      applied_.joint[j] = JointCommand{};
+      continue;
+    }
+    JointCommand abs = m.cmd;
+    abs.q_ref += m.zero;
+    applied_.joint[j] = map_.toJointCommand(j, abs);
+  }
+  sim_.step(applied_, dt);
+  ++ticks_;
+  const SensorData s = sim_.sensors();
+  sendReplies(s);
+  if (imu_fault_ != ImuFault::kStopped) sendImu(s);
+}
+
+void ActuatorEmulator::sendReplies(const SensorData& s) {
+  for (int j = 0; j < kNumJoints; ++j) {
+    Motor& m = motor_[j];
+    const int n = m.pending_replies;
+    m.pending_replies = 0;
+    const config::JointCanMap& jm = map_.joint(j);
+    if (!bus_[jm.bus] || bus_off_[jm.bus] || m.drop_replies) continue;
+    actuator::MotorReply r;
+    r.motor_id = uint8_t(jm.motor_id);
+    r.position = jm.direction * (s.joints.q[j] - jm.offset) * jm.extra_ratio - m.zero;
+    r.velocity = jm.direction * s.joints.qd[j] * jm.extra_ratio;
+    r.torque = jm.direction * s.joints.tau[j] / jm.extra_ratio;
+    r.has_vbus = cfg_.reply_with_vbus;
+    r.vbus = cfg_.vbus;
+    for (int k = 0; k < n; ++k) {
+      can::CanFrame f;
+      actuator::encodeReply(r, map_.protocol(), cfg_.reply_with_vbus, f);
+      if (corrupt_[jm.bus] > 0) {
+        --corrupt_[jm.bus];
+        f.dlc = 3;
+      }
+      if (can::accepted(bus_[jm.bus]->send(f))) ++m.counters.replies;
+    }
+  }
+}
+
+void ActuatorEmulator::sendImu(const SensorData& s) {
+  const int b = config::kImuCan.bus;
+  if (b < 0 || b >= kEmuBuses || !bus_[b] || bus_off_[b]) return;
+  ImuSample sample = s.imu;
+  sample.sequence = imu_seq_++;
+  if (imu_fault_ == ImuFault::kSaturated) {
+    sample.gyro = Vec3::Constant(config::kImuCan.gyro_range);
+    sample.accel = Vec3::Constant(config::kImuCan.accel_range);
+  }
+  can::CanFrame frames[3];
+  imu::encodeImu(sample, config::kImuCan, frames);
+  if (imu_fault_ == ImuFault::kNaN) {
+    // A NaN sample has no code on the wire: the quaternion goes out all zero.
+    for (int k = 0; k < 7; ++k) frames[0].data[k] = 0;
+  }
+  for (const can::CanFrame& f : frames) bus_[b]->send(f);
+}
+
+void ActuatorEmulator::setBusOff(int bus) {
+  if (bus < 0 || bus >= kEmuBuses || !bus_[bus]) return;
+  can::CanFrame e;
+  e.error = true;
+  e.id = can::err::kBusOff;
+  e.dlc = 8;
+  bus_[bus]->send(e);
+  bus_off_[bus] = true;
+}
+
+void ActuatorEmulator::clearBusOff(int bus) {
+  if (bus < 0 || bus >= kEmuBuses || !bus_[bus]) return;
+  bus_off_[bus] = false;
+  can::CanFrame e;
+  e.error = true;
+  e.id = can::err::kRestarted;
+  e.dlc = 8;
+  bus_[bus]->send(e);
+}
+
+can::Status ActuatorEmulator::injectFrame(int bus, const can::CanFrame& f) {
+  if (bus < 0 || bus >= kEmuBuses || !bus_[bus]) return can::Status::kInvalid;
+  return bus_[bus]->send(f);
+}
+
+}  // namespace omnileap::hil
