@@ -30,9 +30,12 @@ double motorOutputTorque(const ActuatorParams& a, double tau_cmd, double qd) {
   const double tau_motor = tau / a.gear_ratio;
   // Torque constant of the q-axis current of a 3-phase motor: 1.5 KT;
   // back-EMF line constant 2 KT (Cheetah-Software's convention for KT).
-  const double current = tau_motor / (1.5 * a.motor_kt);
   const double emf = 2.0 * a.motor_kt * a.gear_ratio * qd;
-  const double v = clamp(current * a.resistance + emf, -a.battery_voltage, a.battery_voltage);
+  const double v_needed = tau_motor / (1.5 * a.motor_kt) * a.resistance + emf;
+  // Common case, the battery can drive the current: the request is met
+  // exactly (up to the motor's own torque limit).
+  if (std::fabs(v_needed) <= a.battery_voltage && std::fabs(tau_motor) <= a.motor_tau_max) return tau;
+  const double v = clamp(v_needed, -a.battery_voltage, a.battery_voltage);
   const double tau_motor_out = clamp(1.5 * a.motor_kt * (v - emf) / a.resistance, -a.motor_tau_max, a.motor_tau_max);
   return a.gear_ratio * tau_motor_out;
 }

@@ -79,6 +79,8 @@ RobotSimulator::RobotSimulator(const SimConfig& cfg) : cfg_(cfg), imu_model_(cfg
   for (double sx : {1.0, -1.0})
     for (double sy : {1.0, -1.0})
       for (double sz : {1.0, -1.0}) trunk_points_[k++] = Vec3(sx * a.x, sy * a.y, sz * hz);
+  trunk_reach_ = trunk_points_[0].norm();
+  knee_reach_ = config::kRobot.leg.abad_link + config::kRobot.leg.hip_link + cfg_.knee_radius;
   reset(dyn::RobotState{});
 }
 
@@ -91,6 +93,7 @@ void RobotSimulator::reset(const dyn::RobotState& s) {
   for (auto& c : foot_state_) c = ContactPointState{};
   for (auto& c : trunk_state_) c = ContactPointState{};
   for (auto& c : knee_state_) c = ContactPointState{};
+  any_trunk_contact_ = false;
   report_ = ContactReport{};
   report_.min_friction_margin = std::numeric_limits<double>::infinity();
   tau_measured_.setZero();
@@ -154,9 +157,13 @@ void RobotSimulator::computeActuators(const ActuatorCommand& cmd, double h) {
   for (int j = 0; j < kNumJoints; ++j) {
     const JointCommand c = commandFinite(cmd.joint[j]) ? cmd.joint[j] : JointCommand{};
     const double q = state_.q[j], qd = state_.qd[j];
-    double sum = 0.0;
-    for (int k = 0; k < ns; ++k) sum += motorOutputTorque(act_[j], pdTorque(c, q + qd * (k * dts), qd), qd);
-    tau_measured_[j] = sum / ns;
+    if (c.kp == 0.0 || qd == 0.0) {  // the sub-steps would all be equal
+      tau_measured_[j] = motorOutputTorque(act_[j], pdTorque(c, q, qd), qd);
+    } else {
+      double sum = 0.0;
+      for (int k = 0; k < ns; ++k) sum += motorOutputTorque(act_[j], pdTorque(c, q + qd * (k * dts), qd), qd);
+      tau_measured_[j] = sum / ns;
+    }
     tau_applied_[j] = tau_measured_[j] + (cfg_.joint_friction ? jointFriction(act_[j], qd) : 0.0);
   }
 }
@@ -200,12 +207,17 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
       if (c.in_contact) margin = std::fmin(margin, c.friction_margin);
     }
     const Mat3 J0 = Mat3::Zero();
-    for (int k = 0; k < kNumTrunkPoints; ++k) {
+    // Cheap bounds first: no trunk corner is farther than trunk_reach_ from
+    // the body origin, no knee farther than knee_reach_ from its abad joint.
+    const bool trunk_may_touch = state_.position.z() <= trunk_reach_ || any_trunk_contact_;
+    any_trunk_contact_ = false;
+    for (int k = 0; trunk_may_touch && k < kNumTrunkPoints; ++k) {
       const Vec3& p_b = trunk_points_[k];
       const Vec3 p_w = state_.position + R * p_b;
       if (p_w.z() > 0.0 && !trunk_state_[k].in_contact) continue;  // the common case: far above
       const ContactResult c = groundContact(law_, p_w, R * (state_.v_body + w.cross(p_b)), 0.0, trunk_state_[k]);
       if (!c.in_contact) continue;
+      any_trunk_contact_ = true;
       ++report_.body_points_in_contact;
       report_.body_force_world += c.force;
       if (cfg_.body_contact_forces) {
@@ -215,6 +227,9 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
     }
     if (cfg_.knee_contacts) {
       for (int leg = 0; leg < kNumLegs; ++leg) {
+        if (!knee_state_[leg].in_contact &&
+            state_.position.z() + R.row(2).dot(legs_[leg].abad_location) > knee_reach_)
+          continue;
         const Vec3 q3 = state_.q.segment<3>(3 * leg), qd3 = state_.qd.segment<3>(3 * leg);
         Vec3 p_b;
         Mat3 J;

@@ -101,6 +101,9 @@ class RobotSimulator {
   kin::LegParams legs_[kNumLegs];
   ActuatorParams act_[kNumJoints];
   Vec3 trunk_points_[kNumTrunkPoints];
+  double trunk_reach_ = 0.0;  // farthest trunk corner from the body origin
+  double knee_reach_ = 0.0;   // farthest knee surface from its abad joint
+  bool any_trunk_contact_ = false;
 
   dyn::RobotState state_;
   double time_ = 0.0;

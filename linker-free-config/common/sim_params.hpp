@@ -55,7 +55,7 @@ struct SimParams {
 inline constexpr SimParams kSim{
     0.5e-3,
     4,
-    {1.0e5, 150.0, 5.0e4, 50.0, 0.6},
+    {1.0e5, 100.0, 5.0e4, 25.0, 0.6},
     0.1,
     0.0,
     true,
