@@ -1,0 +1,177 @@
+#include "firmware/app/firmware_app.hpp"
+
+namespace omnileap::fw {
+
+const char* appModeName(AppMode m) {
+  switch (m) {
+    case AppMode::kStartup: return "startup";
+    case AppMode::kRun: return "run";
+    case AppMode::kFailed: return "failed";
+  }
+  return "?";
+}
+
+namespace {
+// Bound in the same order as kStageTable's rows (StageId).
+SchedulerConfig schedConfig(void* self, SafeStateFn fn) {
+  SchedulerConfig c;
+  c.period_ns = kT.period_ns;
+  c.max_consecutive_overruns = kT.max_consecutive_overruns;
+  c.on_safe_state = fn;
+  c.safe_ctx = self;
+  return c;
+}
+}  // namespace
+
+FirmwareApp::Taps::Taps(can::CanBus* const (&buses)[kIoBuses], LogRings* rings, platform::Clock* clock) {
+  for (int b = 0; b < kIoBuses; ++b) {
+    if (buses[b]) {
+      tap[b].attach(buses[b], b, rings, clock);
+      ptr[b] = &tap[b];
+    } else {
+      ptr[b] = nullptr;
+    }
+  }
+}
+
+FirmwareApp::FirmwareApp(can::CanBus* const (&buses)[kIoBuses], platform::Clock& clock, const AppConfig& cfg)
+    : cfg_(cfg),
+      clock_(clock),
+      taps_(buses, cfg.log_frames ? cfg.rings : nullptr, &clock),
+      io_(taps_.ptr),
+      sched_(clock, schedConfig(this, &FirmwareApp::onOverrunSafe)) {
+  const StageFn fns[kNumStages] = {&FirmwareApp::canRx, &FirmwareApp::control, &FirmwareApp::safety,
+                                   &FirmwareApp::canTx, &FirmwareApp::log,     &FirmwareApp::monitor};
+  sched_.addStages(kStageTable, fns, this);
+  AppStatus s;
+  fillStatus(s);
+  status_.write(s);
+}
+
+void FirmwareApp::onOverrunSafe(void* self, int /*stage*/) {
+  auto* a = static_cast<FirmwareApp*>(self);
+  ++a->overrun_safe_;
+  a->sup_.forceSafe(a->tick_);
+}
+
+void FirmwareApp::canRx(void* self) {
+  auto* a = static_cast<FirmwareApp*>(self);
+  a->tick_ = int64_t(a->sched_.tickIndex());
+  a->t_ = double(a->tick_) * (double(kT.period_ns) * 1e-9);
+  a->io_.receive(a->tick_, a->t_);
+  if (a->mode_ == AppMode::kStartup) a->startupRx();
+}
+
+void FirmwareApp::startupRx() {
+  int missing = 0;
+  for (int j = 0; j < kNumJoints; ++j) missing += io_.lastReplyTick(j) < 0 ? 1 : 0;
+  const bool imu = io_.lastImuTick() >= 0;
+  if (missing == 0 && imu) {
+    const SensorData& s = io_.sensors();
+    ctrl_.reset(s);
+    sup_.arm(tick_);
+    mode_ = AppMode::kRun;
+    stand_since_ = -1.0;
+    return;
+  }
+  if (tick_ >= cfg_.startup_timeout_ticks) mode_ = AppMode::kFailed;
+}
+
+void FirmwareApp::runProgram(double t) {
+  const JumpProgram& p = cfg_.program;
+  if (p.size == 0 || next_ >= p.size) return;
+  if (ctrl_.status().phase != jump::Phase::kStand) {
+    stand_since_ = -1.0;
+    return;
+  }
+  if (stand_since_ < 0.0) stand_since_ = t;
+  if (t - stand_since_ < p.dwell_s) return;
+  if (ctrl_.command(p.cmd[next_])) {
+    ++issued_;
+    ++next_;
+    if (next_ >= p.size && p.repeat) next_ = 0;
+  }
+  stand_since_ = -1.0;
+}
+
+void FirmwareApp::control(void* self) {
+  auto* a = static_cast<FirmwareApp*>(self);
+  if (a->mode_ != AppMode::kRun) return;
+  a->runProgram(a->t_);
+  a->ctrl_.tick(a->io_.sensors(), a->cmd_);
+}
+
+void FirmwareApp::safety(void* self) {
+  auto* a = static_cast<FirmwareApp*>(self);
+  a->out_ = nullptr;
+  if (a->mode_ != AppMode::kRun) return;
+  const bool ctrl_safe = a->ctrl_.status().phase == jump::Phase::kSafe;
+  a->out_ = &a->sup_.step(a->io_.health(), ctrl_safe, a->cmd_);
+}
+
+void FirmwareApp::canTx(void* self) {
+  auto* a = static_cast<FirmwareApp*>(self);
+  if (a->mode_ == AppMode::kRun) {
+    if (a->out_) a->io_.send(*a->out_);
+    return;
+  }
+  if (a->mode_ != AppMode::kStartup) return;
+  // Start-up: enter motor mode on every motor that has not answered yet, at
+  // once and then every startup_retry_ticks (the board answers every frame,
+  // also in REST mode, so one reply means it is there).
+  if (a->startup_sent_tick_ >= 0 && a->tick_ - a->startup_sent_tick_ < a->cfg_.startup_retry_ticks) return;
+  for (int j = 0; j < kNumJoints; ++j)
+    if (a->io_.lastReplyTick(j) < 0) a->io_.sendSpecial(j, actuator::SpecialCommand::kEnterMotorMode);
+  a->startup_sent_tick_ = a->tick_;
+}
+
+void FirmwareApp::log(void* self) {
+  auto* a = static_cast<FirmwareApp*>(self);
+  if (!a->cfg_.rings || !a->cfg_.log_rows) return;
+  StateRow r;
+  const jump::ControllerStatus& st = a->ctrl_.status();
+  const est::EstimatedState& e = a->ctrl_.estimate();
+  const SensorData& s = a->io_.sensors();
+  r.tick = a->tick_;
+  r.t = a->t_;
+  r.phase = int32_t(st.phase);
+  r.faults = a->sup_.safeCauses();
+  r.safe = a->sup_.safe() ? 1 : 0;
+  r.jumps = st.jumps_started;
+  for (int i = 0; i < 3; ++i) {
+    r.p_est[i] = e.p[i];
+    r.v_est[i] = e.v[i];
+    r.p_ref[i] = st.p_ref[i];
+  }
+  const ActuatorCommand& c = a->out_ ? *a->out_ : a->cmd_;
+  for (int j = 0; j < kNumJoints; ++j) {
+    r.q[j] = s.joints.q[j];
+    r.qd[j] = s.joints.qd[j];
+    r.tau[j] = s.joints.tau[j];
+    r.tau_ff[j] = c.joint[j].tau_ff;
+  }
+  a->cfg_.rings->pushRow(r);
+}
+
+void FirmwareApp::fillStatus(AppStatus& s) const {
+  s.tick = tick_;
+  s.mode = mode_;
+  s.phase = int64_t(ctrl_.status().phase);
+  s.safe = sup_.safe() ? 1 : 0;
+  s.safe_causes = int64_t(sup_.safeCauses());
+  s.jumps_started = ctrl_.status().jumps_started;
+  s.jumps_landed = ctrl_.status().jumps_landed;
+  s.overrun_safe = overrun_safe_;
+  int missing = 0;
+  for (int j = 0; j < kNumJoints; ++j) missing += io_.lastReplyTick(j) < 0 ? 1 : 0;
+  s.missing_motors = missing;
+}
+
+void FirmwareApp::monitor(void* self) {
+  auto* a = static_cast<FirmwareApp*>(self);
+  AppStatus s;
+  a->fillStatus(s);
+  a->status_.write(s);
+}
+
+}  // namespace omnileap::fw

@@ -1,0 +1,113 @@
+// The robot firmware's tick: RobotIo on the CAN buses, the jump controller,
+// the safety supervisor and the logging hand-off, run as the stages of
+// stage_table.hpp by the cooperative scheduler. One instance, statically
+// allocated by main; tick() never allocates, never blocks, never reads a
+// file. Time comes from the Clock (stage timing) and from the tick index
+// (controller time = tick * period), so a back-to-back timing run and a
+// paced run see the same controller behaviour.
+//
+// Modes: kStartup (enter motor mode on every motor, wait until all 12 have
+// replied and an IMU sample arrived, then reset the controller at the
+// measured pose and arm the supervisor) -> kRun. kFailed when start-up timed
+// out: nothing more is sent.
+#pragma once
+
+#include <cstdint>
+
+#include "control/jump/jump_controller.hpp"
+#include "firmware/app/jump_program.hpp"
+#include "firmware/app/log_ring.hpp"
+#include "firmware/app/stage_table.hpp"
+#include "firmware/app/tap_bus.hpp"
+#include "firmware/io/robot_io.hpp"
+#include "firmware/safety/safety_supervisor.hpp"
+#include "firmware/scheduler/scheduler.hpp"
+
+namespace omnileap::fw {
+
+enum class AppMode : int64_t { kStartup = 0, kRun, kFailed };
+const char* appModeName(AppMode m);
+
+struct AppConfig {
+  JumpProgram program;
+  LogRings* rings = nullptr;   // null: no traffic log, no CSV rows
+  bool log_frames = true;      // (with rings) copy every CAN frame
+  bool log_rows = true;        // (with rings) one StateRow per tick
+  int startup_timeout_ticks = 500;
+  int startup_retry_ticks = 20;  // re-send enter-motor-mode to silent motors
+};
+
+// What the monitor stage publishes (seqlock; any thread may read).
+struct AppStatus {
+  int64_t tick = 0;
+  AppMode mode = AppMode::kStartup;
+  int64_t phase = 0;            // jump::Phase
+  int64_t safe = 0;
+  int64_t safe_causes = 0;      // FaultBits
+  int64_t jumps_started = 0;
+  int64_t jumps_landed = 0;
+  int64_t overrun_safe = 0;     // times the scheduler's K-overrun policy forced SAFE
+  int64_t missing_motors = 0;   // motors that never replied (start-up)
+};
+
+class FirmwareApp {
+ public:
+  // buses[b]: bus b (0..3 actuators, config::kImuCan.bus the IMU), owned by
+  // the caller; entries may be null.
+  FirmwareApp(can::CanBus* const (&buses)[kIoBuses], platform::Clock& clock, const AppConfig& cfg);
+
+  // One tick meant to start at ideal_start_ns; returns the next ideal start.
+  int64_t tick(int64_t ideal_start_ns) { return sched_.runTick(ideal_start_ns); }
+
+  Scheduler& scheduler() { return sched_; }
+  const Scheduler& scheduler() const { return sched_; }
+  const jump::JumpController& controller() const { return ctrl_; }
+  const SafetySupervisor& supervisor() const { return sup_; }
+  const RobotIo& io() const { return io_; }
+  AppMode mode() const { return mode_; }
+  int64_t tickIndex() const { return tick_; }
+  void readStatus(AppStatus& out) const { status_.read(out); }
+  // Jumps the program has issued.
+  int jumpsIssued() const { return issued_; }
+
+ private:
+  struct Taps {
+    TapBus tap[kIoBuses];
+    can::CanBus* ptr[kIoBuses];
+    Taps(can::CanBus* const (&buses)[kIoBuses], LogRings* rings, platform::Clock* clock);
+  };
+
+  static void canRx(void* self);
+  static void control(void* self);
+  static void safety(void* self);
+  static void canTx(void* self);
+  static void log(void* self);
+  static void monitor(void* self);
+  static void onOverrunSafe(void* self, int stage);
+
+  void startupRx();
+  void runProgram(double t);
+  void fillStatus(AppStatus& s) const;
+
+  AppConfig cfg_;
+  platform::Clock& clock_;
+  Taps taps_;
+  RobotIo io_;
+  jump::JumpController ctrl_;
+  SafetySupervisor sup_;
+  Scheduler sched_;
+  SeqlockCell<AppStatus> status_;
+
+  AppMode mode_ = AppMode::kStartup;
+  int64_t tick_ = 0;           // the tick being run (can_rx sets it)
+  double t_ = 0.0;             // controller time of this tick, s
+  ActuatorCommand cmd_{};      // the controller's command
+  const ActuatorCommand* out_ = nullptr;  // what can_tx sends this tick (null: nothing)
+  int64_t overrun_safe_ = 0;
+  int64_t startup_sent_tick_ = -1;
+  int next_ = 0;               // next program entry
+  int issued_ = 0;
+  double stand_since_ = -1.0;
+};
+
+}  // namespace omnileap::fw
