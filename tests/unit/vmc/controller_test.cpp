@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <vector>
 
 #include "control/vmc/so3_log.hpp"
 #include "control/vmc/virtual_model_controller.hpp"
@@ -312,4 +313,18 @@ TEST(Vmc, ClosedSrbLoopConvergesToReference) {
   EXPECT_LT((in.body.p - p_ref).norm(), 0.02 * e0);
   EXPECT_LT(so3Log(in.ref.R.transpose() * in.body.R).norm(), 0.02 * a0);
   EXPECT_LT(in.body.v.norm(), 0.01);
+}
+
+TEST(Vmc, TickDoesNotAllocate) {
+  // EIGEN_RUNTIME_NO_MALLOC is defined for the whole build: with malloc
+  // disallowed, any Eigen heap allocation inside compute() asserts.
+  VirtualModelController vmc;
+  Rng rng(9);
+  std::vector<VmcInput> ins;
+  for (int k = 0; k < 200; ++k) ins.push_back(vmc_test::randomInput(rng, 0.7));
+  VmcOutput out;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (const VmcInput& in : ins) vmc.compute(in, out);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_TRUE(out.tau.allFinite());
 }
