@@ -11,6 +11,8 @@ const char* toString(SafeReason r) {
     case SafeReason::kNonFiniteSensor: return "non_finite_sensor";
     case SafeReason::kBadQuaternion: return "bad_quaternion";
     case SafeReason::kGyroOutOfRange: return "gyro_out_of_range";
+    case SafeReason::kAccelOutOfRange: return "accel_out_of_range";
+    case SafeReason::kTorqueOutOfRange: return "torque_out_of_range";
     case SafeReason::kJointOutOfRange: return "joint_out_of_range";
     case SafeReason::kJointSpeedOutOfRange: return "joint_speed_out_of_range";
     case SafeReason::kTilt: return "tilt";
@@ -28,11 +30,13 @@ SafeReason checkSensors(const SensorData& s) {
     return SafeReason::kNonFiniteSensor;
   if (std::abs(s.imu.orientation.norm() - 1.0) > J.max_quat_norm_error) return SafeReason::kBadQuaternion;
   if (s.imu.gyro.cwiseAbs().maxCoeff() > J.max_abs_gyro) return SafeReason::kGyroOutOfRange;
+  if (s.imu.accel.cwiseAbs().maxCoeff() > J.max_abs_accel) return SafeReason::kAccelOutOfRange;
   for (int i = 0; i < kNumJoints; ++i) {
     const int j = i % kJointsPerLeg;
     if (s.joints.q[i] < L.q_min[j] - J.joint_limit_margin || s.joints.q[i] > L.q_max[j] + J.joint_limit_margin)
       return SafeReason::kJointOutOfRange;
     if (std::abs(s.joints.qd[i]) > 1.5 * L.qd_max[j]) return SafeReason::kJointSpeedOutOfRange;
+    if (std::abs(s.joints.tau[i]) > 2.0 * L.tau_max[j]) return SafeReason::kTorqueOutOfRange;
   }
   // Tilt: the body z axis in the world; cos(tilt) = R(2,2).
   const Mat3 R = s.imu.orientation.normalized().toRotationMatrix();

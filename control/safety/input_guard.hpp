@@ -12,6 +12,8 @@ enum class SafeReason : uint8_t {
   kNonFiniteSensor,     // NaN/Inf in joints or IMU
   kBadQuaternion,       // IMU quaternion far from unit norm
   kGyroOutOfRange,
+  kAccelOutOfRange,     // beyond the IMU's plausible range
+  kTorqueOutOfRange,    // measured joint torque far beyond what the motor can give
   kJointOutOfRange,     // joint angle beyond the configured range + margin
   kJointSpeedOutOfRange,
   kTilt,                // roll or pitch beyond the configured limit

@@ -20,6 +20,7 @@ struct JumpParams {
   double wbc_period_ticks;    // WBC runs every N controller ticks (500 Hz at 1 kHz)
   // Bad input: beyond these the controller goes SAFE.
   double max_abs_gyro;        // rad/s
+  double max_abs_accel;       // m/s^2 per axis (a 16 g IMU saturates there)
   double max_quat_norm_error; // | |q| - 1 |
   double joint_limit_margin;  // rad beyond the configured joint range
   double max_tilt;            // rad, roll or pitch beyond which the robot is unsafe
@@ -39,6 +40,7 @@ inline constexpr JumpParams kJump{
     0.27,    // stand height
     2.0,     // WBC at 500 Hz
     40.0,    // gyro
+    160.0,   // accel
     0.1,     // quaternion norm
     0.3,     // joint margin
     1.0,     // tilt (57 deg)

@@ -128,6 +128,12 @@ TEST(InputGuard, EachBadInputIsNamed) {
   s.imu.gyro.z() = 100;
   EXPECT_EQ(jump::checkSensors(s), jump::SafeReason::kGyroOutOfRange);
   s = standingSensors();
+  s.imu.accel.x() = 1e3;
+  EXPECT_EQ(jump::checkSensors(s), jump::SafeReason::kAccelOutOfRange);
+  s = standingSensors();
+  s.joints.tau[5] = 1e3;
+  EXPECT_EQ(jump::checkSensors(s), jump::SafeReason::kTorqueOutOfRange);
+  s = standingSensors();
   s.joints.q[0] = config::kRobot.limits.q_max[0] + 1.0;
   EXPECT_EQ(jump::checkSensors(s), jump::SafeReason::kJointOutOfRange);
   s = standingSensors();

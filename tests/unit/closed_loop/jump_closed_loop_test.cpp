@@ -1,0 +1,123 @@
+// The jump controller on the built-in model, through sensors and actuator
+// commands only: phase order, timing, landing, limits, bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "hil/closed_loop/jump_trial.hpp"
+
+using namespace omnileap;
+
+namespace {
+hil::ClosedLoop& freshLoop() {
+  static hil::ClosedLoop loop;
+  loop.resetStanding();
+  for (int i = 0; i < 200; ++i) loop.step();
+  return loop;
+}
+
+struct PhaseRecorder final : hil::TickObserver {
+  std::vector<jump::Phase> order;
+  double max_abs_tau_ff_ratio = 0;
+  void onTick(const hil::TickRecord& r) override {
+    if (order.empty() || order.back() != r.phase) order.push_back(r.phase);
+    for (int j = 0; j < 12; ++j)
+      max_abs_tau_ff_ratio = std::max(max_abs_tau_ff_ratio, std::abs(r.tau_ff[j]) / config::kRobot.limits.tau_max[j % 3]);
+  }
+};
+}  // namespace
+
+TEST(JumpClosedLoop, StandsStillWithoutACommand) {
+  hil::ClosedLoop& loop = freshLoop();
+  const Vec3 p0 = loop.sim().truth().position;
+  for (int i = 0; i < 1000; ++i) loop.step();
+  EXPECT_EQ(loop.controller().status().phase, jump::Phase::kStand);
+  EXPECT_LT((loop.sim().truth().position - p0).norm(), 0.01);
+  EXPECT_FALSE(loop.sim().contacts().body_contact_since_reset);
+  // Feet carry the weight.
+  double fz = 0;
+  for (const auto& f : loop.sim().contacts().foot_force_world) fz += f.z();
+  EXPECT_NEAR(fz, config::kSrb.mass * config::kRobot.gravity, 0.05 * config::kSrb.mass * config::kRobot.gravity);
+}
+
+TEST(JumpClosedLoop, ForwardJumpGoesThroughEveryPhaseInOrderAndLands) {
+  hil::ClosedLoop& loop = freshLoop();
+  PhaseRecorder rec;
+  loop.setObserver(&rec);
+  const hil::JumpResult r = hil::runJumpTrial(loop, {0.0, 0.15, 0.0});
+  loop.setObserver(nullptr);
+  ASSERT_TRUE(r.accepted);
+  const std::vector<jump::Phase> want = {jump::Phase::kStand, jump::Phase::kPrepare, jump::Phase::kPush,
+                                         jump::Phase::kFlight, jump::Phase::kLanding, jump::Phase::kStand};
+  EXPECT_EQ(rec.order, want);
+  EXPECT_TRUE(r.lifted_off);
+  EXPECT_TRUE(r.touched_down);
+  EXPECT_FALSE(r.body_contact);
+  EXPECT_LT(r.pushoff_s, 0.5);  // the paper: push under 0.5 s
+  EXPECT_GT(r.flight_s, 0.1);
+  EXPECT_GT(r.achieved.x(), 0.075);  // it went forward
+  EXPECT_LT(std::abs(r.achieved.y()), 0.05);
+  EXPECT_LE(rec.max_abs_tau_ff_ratio, 1.0 + 1e-12);  // no feed-forward beyond the limit
+  EXPECT_TRUE(r.success) << "roll " << r.max_abs_roll_deg << " pitch " << r.max_abs_pitch_deg << " speed "
+                         << r.end_speed;
+}
+
+TEST(JumpClosedLoop, CommandsAreRefusedOutsideStand) {
+  hil::ClosedLoop& loop = freshLoop();
+  ASSERT_TRUE(loop.command({0.0, 0.1, 0.0}));
+  EXPECT_FALSE(loop.command({0.0, 0.1, 0.0}));  // one pending already
+  for (int i = 0; i < 300; ++i) loop.step();
+  EXPECT_NE(loop.controller().status().phase, jump::Phase::kStand);
+  EXPECT_FALSE(loop.command({1.0, 0.1, 0.0}));
+}
+
+TEST(JumpClosedLoop, NanSensorGoesSafeAndStaysThereUntilReset) {
+  hil::ClosedLoop& loop = freshLoop();
+  jump::JumpController ctrl;
+  SensorData s = loop.sim().sensors();
+  ctrl.reset(s);
+  ActuatorCommand out;
+  s.imu.gyro.x() = NAN;
+  ctrl.tick(s, out);
+  EXPECT_EQ(ctrl.status().phase, jump::Phase::kSafe);
+  EXPECT_EQ(ctrl.status().safe_reason, jump::SafeReason::kNonFiniteSensor);
+  for (const auto& j : out.joint) {
+    EXPECT_EQ(j.kp, 0.0);
+    EXPECT_EQ(j.tau_ff, 0.0);
+    EXPECT_TRUE(std::isfinite(j.kd));
+  }
+  // Good data again does not leave SAFE by itself.
+  s = loop.sim().sensors();
+  for (int k = 0; k < 10; ++k) ctrl.tick(s, out);
+  EXPECT_EQ(ctrl.status().phase, jump::Phase::kSafe);
+  EXPECT_FALSE(ctrl.command({0, 0.1, 0}));
+  ctrl.reset(s);
+  EXPECT_EQ(ctrl.status().phase, jump::Phase::kStand);
+}
+
+TEST(JumpClosedLoop, GarbageSensorsNeverProduceANonFiniteCommand) {
+  hil::ClosedLoop& loop = freshLoop();
+  jump::JumpController ctrl;
+  ctrl.reset(loop.sim().sensors());
+  ActuatorCommand out;
+  const double bad[] = {NAN, INFINITY, -INFINITY, 1e300, -1e300};
+  for (double b : bad) {
+    for (int field = 0; field < 40; ++field) {
+      SensorData s = loop.sim().sensors();
+      if (field < 12) s.joints.q[field] = b;
+      else if (field < 24) s.joints.qd[field - 12] = b;
+      else if (field < 36) s.joints.tau[field - 24] = b;
+      else if (field == 36) s.imu.orientation.w() = b;
+      else if (field == 37) s.imu.accel.z() = b;
+      else if (field == 38) s.imu.gyro.y() = b;
+      else s.time = b;
+      ctrl.reset(loop.sim().sensors());
+      ctrl.tick(s, out);
+      for (const auto& j : out.joint) {
+        ASSERT_TRUE(std::isfinite(j.q_ref) && std::isfinite(j.qd_ref) && std::isfinite(j.kp) &&
+                    std::isfinite(j.kd) && std::isfinite(j.tau_ff));
+      }
+    }
+  }
+}
