@@ -47,8 +47,8 @@ Vec3 totalFootForce(const ContactReport& r) {
 
 }  // namespace
 
-TEST(Simulator, StandingCarriesTheWeightAndStaysStill) {
-  RobotSimulator sim;
+void checkStanding(const SimConfig& cfg) {
+  RobotSimulator sim(cfg);
   sim.resetStanding(0.3);
   const ActuatorCommand hold = holdStand(80, 2);
   const Vec3 p0 = sim.truth().position;
@@ -71,8 +71,8 @@ TEST(Simulator, StandingCarriesTheWeightAndStaysStill) {
   EXPECT_NEAR(std::atan2(x_axis.y(), x_axis.x()), 0.3, 1e-3);
 }
 
-TEST(Simulator, DropFromFifteenCentimetresComesToRest) {
-  RobotSimulator sim;
+void checkDrop(const SimConfig& cfg) {
+  RobotSimulator sim(cfg);
   sim.reset(standingState(standHeight() + 0.15));
   const ActuatorCommand hold = holdStand(80, 2);
   bool touched = false;
@@ -86,6 +86,18 @@ TEST(Simulator, DropFromFifteenCentimetresComesToRest) {
   EXPECT_FALSE(sim.contacts().body_contact_since_reset);
   EXPECT_NEAR(totalFootForce(sim.contacts()).z(), kWeight, 0.01 * kWeight);
 }
+
+TEST(Simulator, StandingCarriesTheWeightAndStaysStill) { checkStanding(SimConfig{}); }
+TEST(Simulator, DropFromFifteenCentimetresComesToRest) { checkDrop(SimConfig{}); }
+
+// The fast setting of hil/sim/README.md: one 1 ms physics step per bus cycle.
+SimConfig fastConfig() {
+  SimConfig cfg;
+  cfg.physics_dt = 1e-3;
+  return cfg;
+}
+TEST(SimulatorFast, StandingCarriesTheWeightAndStaysStill) { checkStanding(fastConfig()); }
+TEST(SimulatorFast, DropFromFifteenCentimetresComesToRest) { checkDrop(fastConfig()); }
 
 TEST(Simulator, LimpRobotFallsOntoItsBody) {
   RobotSimulator sim;
