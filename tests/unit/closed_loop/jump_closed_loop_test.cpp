@@ -48,7 +48,8 @@ TEST(JumpClosedLoop, ForwardJumpGoesThroughEveryPhaseInOrderAndLands) {
   const hil::JumpResult r = hil::runJumpTrial(loop, {0.0, 0.15, 0.0});
   loop.setObserver(nullptr);
   ASSERT_TRUE(r.accepted);
-  const std::vector<jump::Phase> want = {jump::Phase::kStand, jump::Phase::kPrepare, jump::Phase::kPush,
+  // The command is taken on the first tick, so the observer starts in PREPARE.
+  const std::vector<jump::Phase> want = {jump::Phase::kPrepare, jump::Phase::kPush,
                                          jump::Phase::kFlight, jump::Phase::kLanding, jump::Phase::kStand};
   EXPECT_EQ(rec.order, want);
   EXPECT_TRUE(r.lifted_off);
