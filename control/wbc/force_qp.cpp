@@ -101,4 +101,30 @@ void buildForceQp(const Mat6x12& B, const Vec6& d, const Vec12& f_ref, const boo
   }
 }
 
+void torqueMap(const dyn::MatV& H, const dyn::VecV& c, const dyn::Mat3V J[kNumLegs], const dyn::VecV& vdot_cmd,
+               const Mat6x12& B, const Vec6& d, Mat12& T, Vec12& tau0) {
+  const auto H_jb = H.bottomLeftCorner<kNumJoints, 6>();
+  T.noalias() = H_jb.lazyProduct(B);
+  for (int i = 0; i < kNumLegs; ++i)
+    T.block<3, 3>(3 * i, 3 * i) -= J[i].middleCols<3>(6 + 3 * i).transpose();
+  tau0.noalias() = H.bottomRows<kNumJoints>() * vdot_cmd;
+  tau0 += c.tail<kNumJoints>();
+  tau0.noalias() -= H_jb * d;
+}
+
+void addTorqueRows(const ForceQp& base, const Mat12& T, const Vec12& tau0, const double tau_max[kJointsPerLeg],
+                   double margin, TorqueQp& qp) {
+  qp.H = base.H;
+  qp.g = base.g;
+  qp.A.topRows<kQpRows>() = base.A;
+  qp.lb.head<kQpRows>() = base.lb;
+  qp.ub.head<kQpRows>() = base.ub;
+  qp.A.bottomRows<kNumJoints>() = T;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double lim = tau_max[j % kJointsPerLeg] * (1.0 - margin);
+    qp.lb(kQpRows + j) = -lim - tau0(j);
+    qp.ub(kQpRows + j) = lim - tau0(j);
+  }
+}
+
 }  // namespace omnileap::wbc

@@ -29,6 +29,10 @@ inline constexpr int kQpRows = 5 * kNumLegs;   // 20
 using ForceQp = qp::QpProblem<kQpVars, kQpRows>;
 using ForceQpSolution = qp::QpSolution<kQpVars, kQpRows>;
 using Mat6x12 = Eigen::Matrix<double, 6, kQpVars>;
+// With the torque-limit rows appended (rows 20..31, one per joint).
+inline constexpr int kQpRowsTorque = kQpRows + kNumJoints;  // 32
+using TorqueQp = qp::QpProblem<kQpVars, kQpRowsTorque>;
+using TorqueQpSolution = qp::QpSolution<kQpVars, kQpRowsTorque>;
 
 // f_ref: m g shared equally (vertical, world frame) over the feet in contact;
 // zero when no foot is in contact.
@@ -42,5 +46,18 @@ bool eliminateBaseRelaxation(const dyn::MatV& H, const dyn::VecV& c, const dyn::
 // Fills the reduced QP.
 void buildForceQp(const Mat6x12& B, const Vec6& d, const Vec12& f_ref, const bool contact[kNumLegs],
                   const config::WbcParams& p, ForceQp& qp);
+
+// The joint torques as a function of the forces after the elimination:
+//     tau = H_j (vdot_cmd + [B f - d; 0]) + c_j - J_j' f = tau0 + T f,
+//     T = H_jb B - J_j',   tau0 = H_j vdot_cmd + c_j - H_jb d,
+// H_j the 12 joint rows of H, H_jb their first 6 columns, J_j' block diagonal
+// (foot i moves with leg i's joints only).
+void torqueMap(const dyn::MatV& H, const dyn::VecV& c, const dyn::Mat3V J[kNumLegs], const dyn::VecV& vdot_cmd,
+               const Mat6x12& B, const Vec6& d, Mat12& T, Vec12& tau0);
+
+// base's 20 rows and objective plus -lim <= tau0 + T f <= lim per joint,
+// lim = tau_max (1 - margin).
+void addTorqueRows(const ForceQp& base, const Mat12& T, const Vec12& tau0, const double tau_max[kJointsPerLeg],
+                   double margin, TorqueQp& qp);
 
 }  // namespace omnileap::wbc

@@ -52,7 +52,10 @@ void dampingCommand(const WbcInput& in, const config::WbcParams& p, WbcOutput& o
 LandingWbc::LandingWbc() : LandingWbc(config::kWbc) {}
 
 LandingWbc::LandingWbc(const config::WbcParams& params) : params_(params) {
-  if (params_.qp_max_iterations > 0) solver_.setMaxIterations(params_.qp_max_iterations);
+  if (params_.qp_max_iterations > 0) {
+    solver_.setMaxIterations(params_.qp_max_iterations);
+    solver_t_.setMaxIterations(params_.qp_max_iterations);
+  }
 }
 
 WbcStatus LandingWbc::compute(const WbcInput& in, WbcOutput& out) {
@@ -92,15 +95,29 @@ WbcStatus LandingWbc::compute(const WbcInput& in, WbcOutput& out) {
   Mat6x12 B;
   Vec6 d;
   bool ok = eliminateBaseRelaxation(H_, c_, J_, vdot_cmd, B, d);
+  Vec12 f;
+  out.torque_rows = false;
   if (ok) {
     buildForceQp(B, d, f_ref, in.contact, p, qp_);
-    out.qp_status = solver_.solve(qp_, sol_);
-    ok = out.qp_status == qp::QpStatus::kOptimal && sol_.x.allFinite();
+    if (p.torque_limits_in_qp) {
+      Mat12 T;
+      Vec12 tau0;
+      torqueMap(H_, c_, J_, vdot_cmd, B, d, T, tau0);
+      addTorqueRows(qp_, T, tau0, config::kRobot.limits.tau_max, p.torque_margin, qp_t_);
+      out.qp_status = solver_t_.solve(qp_t_, sol_t_);
+      out.torque_rows = out.qp_status == qp::QpStatus::kOptimal && sol_t_.x.allFinite();
+      if (out.torque_rows) f = sol_t_.x;
+    }
+    if (!out.torque_rows) {
+      // Limits in conflict with the contact bounds (or not asked for): the
+      // plain QP, and the clamp below.
+      out.qp_status = solver_.solve(qp_, sol_);
+      ok = out.qp_status == qp::QpStatus::kOptimal && sol_.x.allFinite();
+      if (ok) f = sol_.x;
+    }
   }
 
-  Vec12 f;
   if (ok) {
-    f = sol_.x;
     for (int i = 0; i < kNumLegs; ++i)
       if (!in.contact[i]) f.segment<3>(3 * i).setZero();  // exact zeros on feet in the air
     out.delta_fb = B * f - d;

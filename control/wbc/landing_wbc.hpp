@@ -59,7 +59,8 @@ struct WbcOutput {
   dyn::VecV vdot = dyn::VecV::Zero();      // vdot_cmd + [delta_fb; 0]: what tau_ff realises
   Vec6 delta_fb = Vec6::Zero();            // base-acceleration relaxation [angular; linear], body frame
   Vec12 tau_unclamped = Vec12::Zero();     // tau_ff before the torque clamp
-  bool torque_saturated = false;           // some |tau| hit the limit
+  bool torque_saturated = false;           // some |tau| hit the limit and was clamped
+  bool torque_rows = false;                // forces from the QP with the torque-limit rows
 };
 
 class LandingWbc {
@@ -83,6 +84,9 @@ class LandingWbc {
   dyn::Mat3V J_[kNumLegs];
   qp::QpProblem<kNumJoints, 5 * kNumLegs> qp_;
   qp::QpSolution<kNumJoints, 5 * kNumLegs> sol_;
+  qp::DenseQpSolver<kNumJoints, 5 * kNumLegs + kNumJoints> solver_t_;
+  qp::QpProblem<kNumJoints, 5 * kNumLegs + kNumJoints> qp_t_;
+  qp::QpSolution<kNumJoints, 5 * kNumLegs + kNumJoints> sol_t_;
 };
 
 // The landing reference for a touchdown state: hold x, y and yaw where the

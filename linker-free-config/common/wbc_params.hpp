@@ -48,6 +48,13 @@ struct WbcParams {
   int qp_max_iterations;
   // Rate the controller is designed for (paper Sec. III-C), Hz. The caller runs it.
   double rate_hz;
+  // Put the joint torque limits into the QP (12 more rows: tau is affine in
+  // f once delta_fb is eliminated) so the forces respect what the actuators
+  // can do; when that QP is not optimal the 12 x 20 one is solved and the
+  // torques are clamped. false: always the 12 x 20 QP + clamp.
+  bool torque_limits_in_qp;
+  // The torque rows use tau_max (1 - torque_margin) so rounding never trips the clamp.
+  double torque_margin;
 };
 
 inline constexpr WbcParams kWbc{
@@ -70,6 +77,8 @@ inline constexpr WbcParams kWbc{
     0.1,
     0,
     500.0,
+    true,
+    1e-6,
 };
 
 }  // namespace omnileap::config

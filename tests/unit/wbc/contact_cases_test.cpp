@@ -130,10 +130,14 @@ dyn::RobotState randomLandingState(std::mt19937& rng) {
   return s;
 }
 
-TEST(WbcRandom, LandingLikeStatesStayPhysicalAndWithinTorqueLimits) {
+struct RandomRun {
+  int saturated = 0, fallbacks = 0, torque_rows = 0;
+};
+
+RandomRun runRandomLandings(const config::WbcParams& p) {
   std::mt19937 rng(7);
-  LandingWbc wbc;
-  int saturated = 0, fallbacks = 0;
+  LandingWbc wbc(p);
+  RandomRun r;
   for (int n = 0; n < 2000; ++n) {
     WbcInput in;
     in.state = randomLandingState(rng);
@@ -141,26 +145,79 @@ TEST(WbcRandom, LandingLikeStatesStayPhysicalAndWithinTorqueLimits) {
     in.ref = landingReference(wbc.model(), in.state, in.contact);
     WbcOutput out;
     const WbcStatus st = wbc.compute(in, out);
-    ASSERT_NE(st, WbcStatus::kBadInput);
+    EXPECT_NE(st, WbcStatus::kBadInput);
     if (st == WbcStatus::kQpFallback) {
-      ++fallbacks;
+      ++r.fallbacks;
       continue;
     }
     expectPhysical(wbc, in, out);
     for (int j = 0; j < kNumJoints; ++j) {
       const double lim = config::kRobot.limits.tau_max[j % 3];
-      ASSERT_LE(std::abs(out.tau_ff(j)), lim) << "case " << n << " joint " << j;
-      ASSERT_EQ(out.cmd.joint[j].tau_ff, out.tau_ff(j));
+      EXPECT_LE(std::abs(out.tau_ff(j)), lim) << "case " << n << " joint " << j;
+      EXPECT_EQ(out.cmd.joint[j].tau_ff, out.tau_ff(j));
       // The clamp only cuts: an unclamped value inside the limit is kept exactly.
       if (std::abs(out.tau_unclamped(j)) <= lim) {
-        ASSERT_EQ(out.tau_ff(j), out.tau_unclamped(j));
+        EXPECT_EQ(out.tau_ff(j), out.tau_unclamped(j));
+      }
+      // Forces from the torque-limited QP need no clamp (1e-6 margin).
+      if (out.torque_rows) {
+        EXPECT_LE(std::abs(out.tau_unclamped(j)), lim) << "case " << n << " joint " << j;
       }
     }
-    saturated += out.torque_saturated ? 1 : 0;
+    r.saturated += out.torque_saturated ? 1 : 0;
+    r.torque_rows += out.torque_rows ? 1 : 0;
   }
-  EXPECT_EQ(fallbacks, 0);
+  return r;
+}
+
+TEST(WbcRandom, ClampedTorquesStayWithinLimits) {
+  config::WbcParams p = config::kWbc;
+  p.torque_limits_in_qp = false;
+  const RandomRun r = runRandomLandings(p);
+  EXPECT_EQ(r.fallbacks, 0);
+  EXPECT_EQ(r.torque_rows, 0);
   // The states are violent enough that the clamp is exercised.
-  EXPECT_GT(saturated, 0);
+  EXPECT_GT(r.saturated, 100);
+}
+
+TEST(WbcRandom, TorqueLimitedQpNeedsNoClamp) {
+  const RandomRun r = runRandomLandings(config::kWbc);
+  EXPECT_EQ(r.fallbacks, 0);
+  EXPECT_GT(r.torque_rows, 1900);  // the limits rarely conflict with the contact bounds
+  EXPECT_LE(r.saturated, 2000 - r.torque_rows);
+}
+
+// A hard touchdown (4 m/s down, four feet): the unconstrained forces need
+// more knee torque than 26 N m; the torque rows give way in the base task.
+TEST(WbcTorqueRows, HardTouchdownRespectsTheKneeLimit) {
+  WbcInput in = standingInput();
+  in.state.v_body = Vec3(0.0, 0.0, -4.0);
+  config::WbcParams plain = config::kWbc;
+  plain.torque_limits_in_qp = false;
+  LandingWbc a(plain), b;
+  WbcOutput oa, ob;
+  ASSERT_EQ(a.compute(in, oa), WbcStatus::kOk);
+  ASSERT_EQ(b.compute(in, ob), WbcStatus::kOk);
+  EXPECT_TRUE(oa.torque_saturated);
+  EXPECT_GT(oa.tau_unclamped.cwiseAbs().maxCoeff(), config::kRobot.limits.tau_max[2]);
+  ASSERT_TRUE(ob.torque_rows);
+  EXPECT_FALSE(ob.torque_saturated);
+  expectPhysical(b, in, ob);
+  // Some knee sits at its limit and the vertical task is relaxed (less push up).
+  EXPECT_NEAR(ob.tau_ff.cwiseAbs().maxCoeff(), config::kRobot.limits.tau_max[2], 1e-3);
+  EXPECT_LT(ob.delta_fb(5), -1.0);
+  // The torques are the joint rows of the dynamics with the solved vdot and f.
+  dyn::MatV H;
+  dyn::VecV c;
+  b.model().massMatrix(in.state, H);
+  b.model().biasForces(in.state, c);
+  Vec12 tau = H.bottomRows<12>() * ob.vdot + c.tail<12>();
+  for (int i = 0; i < kNumLegs; ++i) {
+    dyn::Mat3V J;
+    b.model().footJacobian(in.state, i, J);
+    tau -= J.rightCols<12>().transpose() * ob.f_world.segment<3>(3 * i);
+  }
+  EXPECT_LT((tau - ob.tau_ff).cwiseAbs().maxCoeff(), 1e-8);
 }
 
 TEST(WbcBadInput, NanInfAndNonRotationGiveADampingCommand) {
