@@ -5,6 +5,8 @@
 //                     kinematics, QP build, QP solve, torques), timed per call
 //   vmc_tick_batched  the same, per-call mean over batches of 100
 //   vmc_qp_share      the QP solve alone on the problems vmc_tick built
+//   vmc_pd_and_build  the VMC's own part before the solve: foot kinematics,
+//                     body PD, desired wrench, H and g (batches of 100)
 //   planner_plus_vmc  plan::plan on a random Table I request + one evaluate
 //                     at a random t + one vmc tick tracking that sample
 // vmc_tick and planner_plus_vmc are registered for callgrind counts.
@@ -117,6 +119,27 @@ int main(int argc, char** argv) {
     solver.solve(problems[i % n], sol);
     bench::doNotOptimize(sol.x);
   }));
+  {
+    const vmc::BodyPdGains gains = vmc::bodyPdGains();
+    const vmc::GrfQpWeights w = vmc::grfQpWeights();
+    vmc::GrfQpProblem p = problems[0];
+    run.record("vmc_pd_and_build", bench::timeBatched(n / 100, 100, [&](size_t i) {
+      const vmc::VmcInput& x = in[i % n];
+      Vec3 r[4];
+      Mat3 J[4];
+      for (int leg = 0; leg < 4; ++leg) {
+        const kin::LegParams lp = kin::legParams(leg);
+        Vec3 pl;
+        kin::footPositionAndJacobian(lp, x.q.segment<3>(3 * leg), pl, J[leg]);
+        r[leg] = x.body.R * (lp.abad_location + pl);
+      }
+      const Vec3 a = vmc::comAccelerationRef(gains, x.ref.p, x.ref.v, x.body.p, x.body.v);
+      const Vec3 wd = vmc::attitudeAccelerationRef(gains, x.ref.R, x.ref.omega_body, x.body.R,
+                                                   x.body.omega_body);
+      vmc::setGrfCost(w, x.body.R, r, J, x.contact, vmc::desiredWrench(gains, x.body.R, a, wd), p);
+      bench::doNotOptimize(p.g);
+    }));
+  }
   run.record("planner_plus_vmc", bench::timeEach(n, plan_and_tick));
   run.recordValue("vmc_qp_fallback_fraction", double(fallback) / double(n));
   run.recordValue("vmc_qp_mean_iterations", iters / double(n));
