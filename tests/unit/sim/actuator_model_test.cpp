@@ -1,6 +1,8 @@
 // The actuator model (hil/sim/actuator_model.hpp) against numbers worked
 // out by hand from the Mini Cheetah constants: KT 0.05, R 0.173 ohm, 24 V,
-// motor 3 N m, gear 6 / 6 / 9.33, firmware limit 17 / 17 / 26 N m.
+// gear 6 / 6 / 9.33; motor 3 N m and firmware limit 17 / 17 / 26 N m on the
+// public robot (4 N m and 24 / 24 / 26 in mini_cheetah_24nm, so the limits
+// are read from the build's config where they differ).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,11 +13,14 @@ using namespace omnileap;
 using namespace omnileap::hil;
 
 TEST(Actuator, ParamsFromConfig) {
+  const auto& r = config::kRobot;
   const ActuatorParams knee = actuatorParamsForJoint(5);  // FL knee
   EXPECT_EQ(knee.gear_ratio, 9.33);
-  EXPECT_EQ(knee.tau_max, 26.0);
+  EXPECT_EQ(knee.tau_max, r.limits.tau_max[config::kKnee]);
   EXPECT_EQ(actuatorParamsForJoint(9).gear_ratio, 6.0);  // RL abad
-  EXPECT_EQ(actuatorParamsForJoint(10).tau_max, 17.0);   // RL hip
+  EXPECT_EQ(actuatorParamsForJoint(10).tau_max, r.limits.tau_max[config::kHip]);  // RL hip
+  EXPECT_EQ(knee.motor_kt, 0.05);
+  EXPECT_EQ(knee.battery_voltage, 24.0);
 }
 
 TEST(Actuator, PdLaw) {
@@ -31,15 +36,18 @@ TEST(Actuator, PdLaw) {
 
 TEST(Actuator, TorqueSaturatesAtFirmwareLimit) {
   ActuatorParams hip = actuatorParamsForJoint(1), knee = actuatorParamsForJoint(2);
-  // At rest the battery is no limit (V = i R = 3 N m / 0.075 * 0.173 = 6.9 V).
-  EXPECT_DOUBLE_EQ(motorOutputTorque(hip, 100.0, 0.0), 17.0);
-  EXPECT_DOUBLE_EQ(motorOutputTorque(hip, -100.0, 0.0), -17.0);
-  EXPECT_DOUBLE_EQ(motorOutputTorque(knee, 40.0, 0.0), 26.0);
+  const double motor_max = config::kRobot.actuator.motor_tau_max;
+  // At rest the battery is no limit (V = i R = 4 N m / 0.075 * 0.173 = 9.2 V
+  // at most): the joint gets the firmware limit or the motor's, the smaller.
+  const double hip_limit = std::fmin(config::kRobot.limits.tau_max[config::kHip], 6.0 * motor_max);
+  EXPECT_DOUBLE_EQ(motorOutputTorque(hip, 100.0, 0.0), hip_limit);
+  EXPECT_DOUBLE_EQ(motorOutputTorque(hip, -100.0, 0.0), -hip_limit);
+  EXPECT_DOUBLE_EQ(motorOutputTorque(knee, 40.0, 0.0), 26.0);  // 26 < 3 * 9.33
   EXPECT_NEAR(motorOutputTorque(knee, 10.0, 0.0), 10.0, 1e-12);
-  // The motor's own 3 N m (x 9.33 = 27.99) binds once the firmware clamp is
-  // raised above it.
+  // The motor's own limit (x 9.33) binds once the firmware clamp is raised.
   knee.tau_max = 100.0;
-  EXPECT_NEAR(motorOutputTorque(knee, 40.0, 0.0), 3.0 * 9.33, 1e-12);
+  EXPECT_NEAR(motorOutputTorque(knee, 60.0, 0.0), motor_max * 9.33, 1e-12);
+  EXPECT_NEAR(motorOutputTorque(knee, -60.0, 0.0), -motor_max * 9.33, 1e-12);
   // Without the voltage model only the firmware clamp remains.
   knee.tau_max = 26.0;
   knee.voltage_limit = false;
@@ -64,7 +72,8 @@ TEST(Actuator, BackEmfLimitAtSpeedByHand) {
   // slope -9.33 * 1.5 KT * (2 KT 9.33) / R per rad/s.
   const double slope = 9.33 * 1.5 * 0.05 * (2 * 0.05 * 9.33) / 0.173;
   EXPECT_NEAR(availableTorque(knee, 1.0, 20.0) - availableTorque(knee, 1.0, 22.0), 2.0 * slope, 1e-9);
-  // Hip (gear 6) at 30 rad/s: emf 18 V, 1.5 KT (24 - 18) / R * 6 = 15.61 N m < 17.
+  // Hip (gear 6) at 30 rad/s: emf 18 V, 1.5 KT (24 - 18) / R * 6 = 15.61 N m,
+  // below either config's hip limit.
   const ActuatorParams hip = actuatorParamsForJoint(1);
   EXPECT_NEAR(availableTorque(hip, -1.0, -30.0), 6 * 1.5 * 0.05 * 6.0 / 0.173, 1e-9);
 }
