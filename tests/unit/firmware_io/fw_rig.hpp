@@ -65,6 +65,7 @@ class Rig {
   hil::RobotSimulator& sim() { return *sim_; }
   hil::ActuatorEmulator& emu() { return *emu_; }
   fw::RobotIo& io() { return *io_; }
+  can::InProcBus& firmwareEnd(int bus) { return fw_[bus].a(); }
   // A frame straight to RobotIo's end of `bus` (not recorded by the tap).
   can::Status injectToFirmware(int bus, const can::CanFrame& f) { return fw_[bus].b().send(f); }
   // A frame straight to the emulator's end of `bus` (not recorded by the tap).
