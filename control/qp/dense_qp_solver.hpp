@@ -82,9 +82,33 @@ class DenseQpSolver {
   int max_iter_ = 3 * (N + M);
 };
 
+// Plain loops instead of Eigen reductions: GCC 12 warns (-Werror) inside its
+// AVX-512 intrinsics when Eigen's wide reductions are inlined.
+namespace detail {
+template <typename V>
+inline double maxAbs(const V& v) {
+  double m = 0;
+  for (int i = 0; i < int(v.size()); ++i) m = std::fmax(m, std::fabs(v(i)));
+  return m;
+}
+template <typename V>
+inline double dot(const V& a, const V& b) {
+  double s = 0;
+  for (int i = 0; i < int(a.size()); ++i) s += a(i) * b(i);
+  return s;
+}
+template <typename Mat>
+inline bool finite(const Mat& m) {
+  double acc = 0;  // NaN or Inf anywhere makes the product sum non-finite
+  for (int j = 0; j < int(m.cols()); ++j)
+    for (int i = 0; i < int(m.rows()); ++i) acc += m(i, j) * 0.0;
+  return acc == 0.0;
+}
+}  // namespace detail
+
 template <int N, int M>
 bool DenseQpSolver<N, M>::validate(const QpProblem<N, M>& p) const {
-  if (!p.H.allFinite() || !p.g.allFinite() || !p.A.allFinite()) return false;
+  if (!detail::finite(p.H) || !detail::finite(p.g) || !detail::finite(p.A)) return false;
   for (int i = 0; i < M; ++i) {
     if (std::isnan(p.lb(i)) || std::isnan(p.ub(i)) || p.lb(i) > p.ub(i)) return false;
   }
@@ -257,13 +281,13 @@ int DenseQpSolver<N, M>::addRow(int i, int8_t side, double b, VecN& x) {
       // degenerate vertex): skip the row until x moves instead of trading
       // multipliers or declaring the problem infeasible. Only before any
       // partial step: later, the row carries a multiplier.
-      const double tol = kSkipTol * (row_l1_[i] * x.cwiseAbs().maxCoeff() + std::fabs(b));
+      const double tol = kSkipTol * (row_l1_[i] * detail::maxAbs(x) + std::fabs(b));
       if (-slack <= tol) { row_state_[i] = 4; return 3; }
     }
     first = false;
     if (equality && dependent) {
       // A row in the span of the active equalities: redundant or contradictory.
-      const double tol = kFeasTol * (row_l1_[i] * x.cwiseAbs().maxCoeff() + std::fabs(b));
+      const double tol = kFeasTol * (row_l1_[i] * detail::maxAbs(x) + std::fabs(b));
       if (std::fabs(slack) <= tol) { row_state_[i] = 3; return 0; }
       return 1;
     }
@@ -308,7 +332,7 @@ void DenseQpSolver<N, M>::finish(const QpProblem<N, M>& p, const VecN& x, QpStat
     for (int i = j + 1; i < N; ++i) off += p.H(i, j) * x(i);
     quad += x(j) * (0.5 * p.H(j, j) * x(j) + off);
   }
-  s.objective = quad + p.g.dot(x);
+  s.objective = quad + detail::dot(p.g, x);
 }
 
 template <int N, int M>
@@ -331,7 +355,11 @@ QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& 
   // Unconstrained optimum x = -J J' g.
   // (Loops, not Eigen products: no dynamic-size kernels for large N.)
   x.setZero();
-  for (int j = 0; j < N; ++j) x -= J_.col(j).dot(p.g) * J_.col(j);
+  for (int j = 0; j < N; ++j) {
+    double v = 0;
+    for (int k = 0; k < N; ++k) v += J_(k, j) * p.g(k);
+    x -= v * J_.col(j);
+  }
   // Equalities first: they are never removed.
   for (int i = 0; i < M; ++i) {
     if (p.lb(i) != p.ub(i)) continue;
@@ -343,7 +371,7 @@ QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& 
   }
   for (;;) {
     // Most violated inactive row (violation scaled by the row's 1-norm).
-    const double xinf = x.cwiseAbs().maxCoeff();
+    const double xinf = detail::maxAbs(x);
     int best = -1;
     int8_t best_side = 0;
     double best_v = 0;
