@@ -127,6 +127,27 @@ Vec3 RobotModel::footPositionWorld(const RobotState& s, int leg) const {
   return kin.p_world[k] + kin.R_world[k] * foot_offset_[leg];
 }
 
+void RobotModel::footPositionsWorld(const RobotState& s, Vec3 p[kNumLegs]) const {
+  TreeKinematics kin;
+  kinematics(s, kin);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const int k = kneeLink(leg);
+    p[leg] = kin.p_world[k] + kin.R_world[k] * foot_offset_[leg];
+  }
+}
+
+Vec3 RobotModel::footVelocityWorld(const RobotState& s, int leg) const {
+  // Spatial velocity down the leg's chain, then the foot point's velocity.
+  Vec6 v = spatial::make6(s.omega_body, s.v_body);
+  Mat3 R = s.orientation.toRotationMatrix();
+  for (int k = 3 * leg; k <= kneeLink(leg); ++k) {
+    const spatial::Transform X = jointTransform(k, s.q[k]);
+    v = X.applyMotion(v) + motionSubspace(k) * s.qd[k];
+    R = R * X.E.transpose();
+  }
+  return R * (v.tail<3>() + v.head<3>().cross(foot_offset_[leg]));
+}
+
 void RobotModel::footJacobian(const RobotState& s, int leg, Mat3V& J) const {
   TreeKinematics kin;
   kinematics(s, kin);

@@ -70,6 +70,8 @@ class RobotModel {
   void inverseDynamics(const RobotState& s, const VecV& vdot, VecV& gen_force) const;  // RNEA
   void footJacobian(const RobotState& s, int leg, Mat3V& J) const;  // world-frame foot velocity = J * v
   Vec3 footPositionWorld(const RobotState& s, int leg) const;
+  void footPositionsWorld(const RobotState& s, Vec3 p[kNumLegs]) const;  // all four, one kinematics pass
+  Vec3 footVelocityWorld(const RobotState& s, int leg) const;            // = J * v, without forming J
   Vec3 footBiasAcceleration(const RobotState& s, int leg) const;  // Jdot * v (world frame)
   double totalMass() const;
   Vec3 comWorld(const RobotState& s) const;

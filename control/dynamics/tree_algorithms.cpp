@@ -32,14 +32,15 @@ inline double projectAxis(const LinkModel& l, const Vec6& f) { return l.axis_sig
 }  // namespace
 
 void RobotModel::inverseDynamics(const RobotState& s, const VecV& vdot, VecV& gen_force) const {
-  TreeKinematics kin;
-  kinematics(s, kin);
+  // Only the joint transforms are needed: world poses stay uncomputed.
+  Transform Xp[kNumLinks];
+  for (int k = 0; k < kNumLinks; ++k) Xp[k] = jointTransform(k, s.q[k]);
   const Vec6 v0 = spatial::make6(s.omega_body, s.v_body);
   const Vec6 a0 = vdot.head<6>() + gravityBaseAcceleration(s);
   Vec6 v[kNumLinks], a[kNumLinks], f[kNumLinks];
   for (int k = 0; k < kNumLinks; ++k) {
     const LinkModel& l = links_[k];
-    const Transform& X = kin.X_parent[k];
+    const Transform& X = Xp[k];
     const Vec6 S = motionSubspace(k);
     const Vec6 vJ = S * s.qd[k];
     v[k] = X.applyMotion(l.parent < 0 ? v0 : v[l.parent]) + vJ;
@@ -50,7 +51,7 @@ void RobotModel::inverseDynamics(const RobotState& s, const VecV& vdot, VecV& ge
   for (int k = kNumLinks - 1; k >= 0; --k) {
     const LinkModel& l = links_[k];
     gen_force[6 + k] = projectAxis(l, f[k]) + l.armature * vdot[6 + k];
-    const Vec6 fp = kin.X_parent[k].transposeApplyForce(f[k]);
+    const Vec6 fp = Xp[k].transposeApplyForce(f[k]);
     if (l.parent < 0)
       f0 += fp;
     else

@@ -48,8 +48,8 @@ Vec6 solveSpd6(const Mat6& A, const Vec6& b) {
 
 void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const Vec12& tau,
                      const Vec3 foot_force_world[4], dyn::VecV& vdot) {
-  dyn::TreeKinematics kin;
-  m.kinematics(s, kin);
+  Transform X[kNumLinks];
+  for (int k = 0; k < kNumLinks; ++k) X[k] = m.jointTransform(k, s.q[k]);
   const Vec6 v0 = spatial::make6(s.omega_body, s.v_body);
 
   // Pass 1: velocities, velocity-product accelerations c, bias forces pA.
@@ -58,15 +58,17 @@ void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const V
   for (int k = 0; k < kNumLinks; ++k) {
     const dyn::LinkModel& l = m.link(k);
     const Vec6 vJ = m.motionSubspace(k) * s.qd[k];
-    v[k] = kin.X_parent[k].applyMotion(l.parent < 0 ? v0 : v[l.parent]) + vJ;
+    v[k] = X[k].applyMotion(l.parent < 0 ? v0 : v[l.parent]) + vJ;
     c[k] = spatial::crossMotion(v[k], vJ);
     IA[k] = l.inertia.matrix();
     pA[k] = spatial::crossForce(v[k], l.inertia * v[k]);
   }
   if (foot_force_world != nullptr) {
+    const Mat3 Rt_body = s.orientation.conjugate().toRotationMatrix();
     for (int leg = 0; leg < kNumLegs; ++leg) {
+      // World force into knee-link coordinates: E_knee E_hip E_abad R_body^T f.
       const int k = dyn::kneeLink(leg);
-      const Vec3 f = kin.R_world[k].transpose() * foot_force_world[leg];
+      const Vec3 f = X[k].E * (X[k - 1].E * (X[k - 2].E * (Rt_body * foot_force_world[leg])));
       pA[k] -= spatial::make6(m.footOffset(leg).cross(f), f);
     }
   }
@@ -85,13 +87,12 @@ void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const V
     u[k] = tau[k] - sg * pA[k][ax];
     const Mat6 Ia = IA[k] - Dinv[k] * U[k] * U[k].transpose();
     const Vec6 pa = pA[k] + Ia * c[k] + (Dinv[k] * u[k]) * U[k];
-    const Transform& X = kin.X_parent[k];
     if (l.parent < 0) {
-      IA0 += spatial::transformInertiaToParent(X, Ia);
-      pA0 += X.transposeApplyForce(pa);
+      IA0 += spatial::transformInertiaToParent(X[k], Ia);
+      pA0 += X[k].transposeApplyForce(pa);
     } else {
-      IA[l.parent] += spatial::transformInertiaToParent(X, Ia);
-      pA[l.parent] += X.transposeApplyForce(pa);
+      IA[l.parent] += spatial::transformInertiaToParent(X[k], Ia);
+      pA[l.parent] += X[k].transposeApplyForce(pa);
     }
   }
 
@@ -100,7 +101,7 @@ void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const V
   Vec6 a[kNumLinks];
   for (int k = 0; k < kNumLinks; ++k) {
     const dyn::LinkModel& l = m.link(k);
-    a[k] = kin.X_parent[k].applyMotion(l.parent < 0 ? a0 : a[l.parent]) + c[k];
+    a[k] = X[k].applyMotion(l.parent < 0 ? a0 : a[l.parent]) + c[k];
     const double qdd = Dinv[k] * (u[k] - U[k].dot(a[k]));
     a[k][l.axis_index] += l.axis_sign * qdd;
     vdot[6 + k] = qdd;

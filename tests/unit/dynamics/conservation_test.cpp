@@ -180,3 +180,18 @@ TEST(Integrator, ConstantTwistMatchesTheExactExponentialToFirstOrder) {
   EXPECT_LT(err[1], 0.6 * err[0]);
   EXPECT_LT(err[1], 1e-3);
 }
+
+TEST(Integrator, VelocitiesFirstThenPositionsWithTheNewVelocities) {
+  // One step from rest: the new velocity is dt * vdot and the positions
+  // already move by dt^2 * vdot (explicit Euler would not move them).
+  dyn::RobotState s;
+  dyn::VecV vdot;
+  for (int i = 0; i < dyn::kNv; ++i) vdot[i] = 0.1 * (i + 1);
+  const double dt = 0.01;
+  hil::integrate(s, vdot, dt);
+  EXPECT_LT((s.qd - dt * vdot.tail<12>()).norm(), 1e-15);
+  EXPECT_LT((s.q - dt * dt * vdot.tail<12>()).norm(), 1e-15);
+  EXPECT_LT((s.position - dt * dt * vdot.segment<3>(3)).norm(), 1e-15);
+  // Orientation turned by |dt^2 omegadot| about omegadot.
+  EXPECT_NEAR(s.orientation.angularDistance(Quat::Identity()), dt * dt * vdot.head<3>().norm(), 1e-15);
+}

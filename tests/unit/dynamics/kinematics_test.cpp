@@ -76,6 +76,22 @@ TEST(DynKinematics, FootJacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(DynKinematics, FootVelocityAndBatchPositionsAgreeWithJacobianAndSingleCalls) {
+  const dyn::RobotModel m;
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    const dyn::RobotState s = randomState(rng);
+    Vec3 p[4];
+    m.footPositionsWorld(s, p);
+    for (int leg = 0; leg < 4; ++leg) {
+      dyn::Mat3V J;
+      m.footJacobian(s, leg, J);
+      EXPECT_LT((m.footVelocityWorld(s, leg) - J * dyntest::velocityOf(s)).norm(), 1e-12);
+      EXPECT_LT((p[leg] - m.footPositionWorld(s, leg)).norm(), 1e-15);
+    }
+  }
+}
+
 TEST(DynKinematics, FootJacobianJointBlockIsBodyRotatedLegJacobian) {
   const dyn::RobotModel m;
   std::mt19937 rng(4);
