@@ -57,11 +57,11 @@ TEST(Vmc, TorqueIsMinusJacobianTransposeOfBodyForce) {
 }
 
 TEST(Vmc, StandingGravityLegTorqueSign) {
-  // Level standing, zero error: each foot carries ~m g / 4 up. The knee
-  // must then push the foot down: with the foot below and in front of... the
-  // hand-worked case: a purely vertical ground force F up at the foot gives
-  // tau_knee = -(J^T (0,0,F))_knee = -F * dz/dq_knee = -F * l3 sin(q_h + q_k)
-  // = -F * 0.195 * sin(0.8) < 0 (the knee extends against the load).
+  // Level standing, zero error: each foot carries ~m g / 4 up. Worked by
+  // hand at q = (0, -0.8, 1.6), abad 0: the knee column of J is
+  // (l3 cos(q_h + q_k), 0, l3 sin(q_h + q_k)) = l3 (cos 0.8, 0, sin 0.8), so
+  // tau_knee = -(fx l3 cos 0.8 + fz l3 sin 0.8), negative for a vertical
+  // load: the knee extends against the body's weight.
   VirtualModelController vmc(withCartesian(0, 0), config::kSrb);
   VmcInput in = standing();
   VmcOutput out;
