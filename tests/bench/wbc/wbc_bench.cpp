@@ -2,8 +2,10 @@
 // forces, 4 foot Jacobians and bias accelerations, task accelerations, the
 // 12 x 20 force QP, joint torques) on random landing-like states.
 //
-//   wbc_bench [--out FILE] [--count N]    stage wbc_tick (default 100000 calls)
-//   wbc_bench --list-instr | --instr wbc_tick --reps N
+//   wbc_bench [--out FILE] [--count N]    stages wbc_tick (the default
+//                                         controller) and wbc_tick_clamp_only
+//                                         (torque_limits_in_qp = false), 100000 calls each
+//   wbc_bench --list-instr | --instr STAGE --reps N
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -54,7 +56,16 @@ int main(int argc, char** argv) {
     wbc.compute(inputs[i % inputs.size()], out);
     bench::doNotOptimize(out);
   };
+  // The same without the torque-limit rows (12 x 20 QP, torques clamped after).
+  config::WbcParams clamp_params = config::kWbc;
+  clamp_params.torque_limits_in_qp = false;
+  wbc::LandingWbc wbc_clamp(clamp_params);
+  auto tick_clamp = [&](size_t i) {
+    wbc_clamp.compute(inputs[i % inputs.size()], out);
+    bench::doNotOptimize(out);
+  };
   run.instrStage("wbc_tick", tick);
+  run.instrStage("wbc_tick_clamp_only", tick_clamp);
   if (run.handleInstrModes()) return 0;
 
   size_t ok = 0, fallback = 0, saturated = 0;
@@ -66,7 +77,14 @@ int main(int argc, char** argv) {
   }
   std::printf("wbc_bench: %zu inputs: %zu ok, %zu fallback, %zu with a clamped torque\n", inputs.size(), ok,
               fallback, saturated);
+  size_t torque_rows = 0;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    wbc.compute(inputs[i], out);
+    torque_rows += out.torque_rows;
+  }
+  std::printf("wbc_bench: torque-limited QP used on %zu of %zu\n", torque_rows, inputs.size());
   run.record("wbc_tick", bench::timeEach(n, tick));
+  run.record("wbc_tick_clamp_only", bench::timeEach(n, tick_clamp));
   run.recordValue("wbc_fallback_fraction", double(fallback) / double(inputs.size()));
   return 0;
 }
