@@ -27,14 +27,14 @@ constexpr int kN = 12, kM = 20;
 constexpr size_t kFields = kN * kN + kN + kM * kN + 2 * kM;
 
 // Instances as the file holds them: H, g, A, lb, ub back to back, row major.
-std::vector<std::vector<double>> load(const char* path) {
+std::vector<std::vector<double>> load(const char* path, size_t max_lines) {
   std::vector<std::vector<double>> out;
   std::ifstream in(path);
   if (!in) return out;
   std::string line, err;
   qptext::DenseQp q;
   size_t ln = 0;
-  while (std::getline(in, line)) {
+  while (out.size() < max_lines && std::getline(in, line)) {
     ++ln;
     if (qptext::isSkippable(line)) continue;
     if (!qptext::parseLine(line, q, err) || q.n != kN || q.m != kM) {
@@ -69,12 +69,14 @@ int main(int argc, char** argv) {
   bench::Runner run("control", argc, argv);
   const char* iid_path = envOr("QP_BENCH_IID", "build/bench/vmc_iid.txt");
   const char* traj_path = envOr("QP_BENCH_TRAJ", "build/bench/vmc_traj.txt");
-  const auto iid = load(iid_path);
+  // Under callgrind (--instr) parsing 41 MB would dominate: 1000 instances do.
+  const size_t max_lines = run.instrMode() || run.listing() ? 1000 : size_t(-1);
+  const auto iid = load(iid_path, max_lines);
   if (iid.empty()) {
     std::fprintf(stderr, "qp bench: no instances in %s (run make bench, which generates it)\n", iid_path);
     return run.listing() ? 0 : 2;
   }
-  const auto traj = load(traj_path);
+  const auto traj = load(traj_path, max_lines);
   DenseQpSolver<kN, kM> solver;
   Problem p;
   QpSolution<kN, kM> s;
