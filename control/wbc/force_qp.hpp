@@ -15,7 +15,8 @@
 //     f_min <= f_z <= f_max;
 // air: f_x = 0, f_y = 0, f_z = 0 (equalities) and two unbounded rows.
 // The equalities of the full problem then hold by construction (to the
-// rounding of one 6x6 Cholesky solve).
+// rounding of one 6x6 Cholesky solve). Optionally 12 torque-limit rows are
+// appended (torqueMap / addTorqueRows below): a 12 x 32 QP.
 #pragma once
 
 #include "control/dynamics/robot_model.hpp"

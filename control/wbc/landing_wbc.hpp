@@ -10,7 +10,8 @@
 //     vdot = vdot_cmd + [delta_fb; 0], the friction pyramid and the normal
 //     force bounds on stance feet, f = 0 on feet in the air. f_ref shares
 //     m g vertically over the feet in contact. delta_fb is eliminated through
-//     the 6 equalities, so the QP is 12 x 20 (see README.md);
+//     the 6 equalities, so the QP is 12 x 20, or 12 x 32 with the joint
+//     torque limits as rows (kWbc.torque_limits_in_qp; see README.md);
 //  3. tau_ff = H_j vdot + c_j - J_j^T f, clamped to the torque limits, sent
 //     with a joint PD to ref.q_posture.
 // Never allocates; never returns a NaN command.

@@ -69,10 +69,13 @@ TEST(WbcContacts, NoFootInContactIsFreeFall) {
   ASSERT_EQ(wbc.compute(in, out), WbcStatus::kOk);
   expectPhysical(wbc, in, out);
   EXPECT_EQ(out.f_world, Vec12::Zero());
-  // With no force the whole robot falls: the realised base acceleration has
-  // the CoM accelerating at -g (checked through the momentum rows: linear
-  // part of H_fb vdot + c_fb = 0 means m a_com = m g_vec).
+  // With no force the base rows read H_fb vdot + c_fb = 0: the realised
+  // acceleration is free fall (the relaxation undoes the whole base task).
   EXPECT_LT(floatingBaseResidual(wbc.model(), in.state, out), 1e-10);
+  EXPECT_LT((out.vdot_cmd.head<6>() + out.delta_fb - out.vdot.head<6>()).norm(), 1e-12);
+  // Falling at g: the body origin's classical acceleration R (vdot_lin + w x v)
+  // is about -g on z (the legs' reaction on the base is small at rest).
+  EXPECT_NEAR(out.vdot(5), -kG, 0.5);
 }
 
 TEST(WbcContacts, BindingFrictionRelaxesTheBaseTask) {
