@@ -165,6 +165,40 @@ TEST(Simulator, FreeFlightEnergyDriftIsBoundedAndFirstOrder) {
   EXPECT_GT(d1, 0.0);
 }
 
+// A hard PD push (torque and back-EMF limits active, knee ~25 rad/s): the
+// jump's apex must not depend on the physics step, i.e. the default 0.5 ms
+// and the fast 1 ms steps agree with a 0.25 ms reference within 1 cm.
+double pushApex(double h) {
+  SimConfig cfg;
+  cfg.physics_dt = h;
+  RobotSimulator sim(cfg);
+  sim.resetStanding();
+  double apex = 0, qd_max = 0;
+  for (int i = 0; i < 1000; ++i) {
+    ActuatorCommand c = holdStand(80, 2);
+    if (i >= 200 && i < 330)
+      for (int j = 0; j < kNumJoints; ++j) {
+        const int k = j % kJointsPerLeg;
+        c.joint[j].q_ref = k == 0 ? 0.0 : (k == 1 ? -0.3 : 0.6);
+        c.joint[j].kp = 300;
+        c.joint[j].kd = 3;
+      }
+    sim.step(c, 1e-3);
+    apex = std::fmax(apex, sim.truth().position.z());
+    qd_max = std::fmax(qd_max, sim.truth().qd.cwiseAbs().maxCoeff());
+  }
+  EXPECT_FALSE(sim.diverged());
+  EXPECT_GT(qd_max, 15.0);  // fast enough for the back-EMF limit to matter
+  return apex;
+}
+
+TEST(Simulator, JumpApexConvergesWithThePhysicsStep) {
+  const double ref = pushApex(0.25e-3);
+  EXPECT_GT(ref, standHeight() + 0.2);  // it did jump
+  EXPECT_NEAR(pushApex(0.5e-3), ref, 0.01);
+  EXPECT_NEAR(pushApex(1e-3), ref, 0.01);
+}
+
 TEST(Simulator, ImuAtRestAndFreeFall) {
   RobotSimulator sim;
   sim.resetStanding();
