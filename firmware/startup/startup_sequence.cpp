@@ -97,6 +97,15 @@ void StartupSequence::pdCommand(const Vec12& q_ref, const Vec12& qd_ref) {
   }
 }
 
+void StartupSequence::standUpCommand(int64_t t) {
+  const double u = std::fmin(1.0, double(t - state_tick_) / double(p_.standup_ticks));
+  const double sm = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+  const double dsm = 30.0 * u * u * (1.0 - u) * (1.0 - u) / (double(p_.standup_ticks) * p_.tick_period);
+  const Vec12 dq = q_stand_ - q0_;
+  pdCommand(q0_ + sm * dq, dsm * dq);
+  if (u >= 1.0) enter(StartupState::kSettle, t);
+}
+
 const StartupOutput& StartupSequence::tick(const IoHealth& h, const SensorData& s) {
   out_.n_enter = 0;
   out_.send_command = false;
@@ -140,18 +149,13 @@ const StartupOutput& StartupSequence::tick(const IoHealth& h, const SensorData& 
             break;
           }
         }
-        if (state_ == StartupState::kHold) enter(StartupState::kStandUp, t);
+        if (state_ == StartupState::kHold) {
+          enter(StartupState::kStandUp, t);
+          standUpCommand(t);  // the stand-up starts in this tick, at u = 0
+        }
       }
       break;
-    case StartupState::kStandUp: {
-      const double u = std::fmin(1.0, double(t - state_tick_) / double(p_.standup_ticks));
-      const double sm = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
-      const double dsm = 30.0 * u * u * (1.0 - u) * (1.0 - u) / (double(p_.standup_ticks) * p_.tick_period);
-      const Vec12 dq = q_stand_ - q0_;
-      pdCommand(q0_ + sm * dq, dsm * dq);
-      if (u >= 1.0) enter(StartupState::kSettle, t);
-      break;
-    }
+    case StartupState::kStandUp: standUpCommand(t); break;
     case StartupState::kSettle:
       pdCommand(q_stand_, Vec12::Zero());
       if (t - state_tick_ >= p_.settle_ticks) {

@@ -79,6 +79,7 @@ class StartupSequence {
   bool checkReplies(const IoHealth& h);
   void zeroCommand();
   void pdCommand(const Vec12& q_ref, const Vec12& qd_ref);
+  void standUpCommand(int64_t t);
 
   config::StartupParams p_;
   config::JointLimits lim_;
