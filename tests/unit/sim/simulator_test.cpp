@@ -266,3 +266,20 @@ TEST(Simulator, BadInputIsHandled) {
   sim.step(c, std::nan(""));
   EXPECT_EQ(sim.time(), t0 + 1e-3);
 }
+
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+TEST(Simulator, StepNeverAllocates) {
+  // Eigen asserts (aborts) on any heap allocation while this is off: covers
+  // the foot path, the fallen (CRBA + Cholesky) path and the IMU noise.
+  SimConfig cfg;
+  cfg.imu.gyro_noise_std = 0.01;
+  RobotSimulator sim(cfg);
+  sim.reset(standingState(standHeight() + 0.05));
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int i = 0; i < 1500; ++i) sim.step(ActuatorCommand{}, 1e-3);
+  const SensorData d = sim.sensors();
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_TRUE(sim.contacts().body_contact_since_reset);
+  EXPECT_TRUE(d.joints.q.allFinite());
+}
+#endif
