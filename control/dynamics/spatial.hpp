@@ -149,4 +149,43 @@ inline Mat6 transformInertiaToParent(const Transform& X, const Mat6& I) {
   return out;
 }
 
+// The same as transformInertiaToParent when X.E is a rotation about the
+// coordinate axis `axis` (a revolute joint of this robot): the rotation
+// only mixes two coordinates, so it is applied as Givens-like row/column
+// updates, then the origin shift uses three 3x3 products. About 3x cheaper;
+// the articulated-body algorithm spends most of its time here.
+inline Mat6 transformInertiaToParentAboutAxis(const Transform& X, int axis, const Mat6& I) {
+  const int j = (axis + 1) % 3, k = (axis + 2) % 3;
+  // E^T = Rot(axis, th): E^T(j, j) = c, E^T(j, k) = -s, E^T(k, j) = s.
+  const double c = X.E(j, j), s = X.E(j, k);
+  Mat6 M = I;
+  for (int off = 0; off < 6; off += 3) {  // rows: M <- diag(E^T, E^T) M
+    const int rj = j + off, rk = k + off;
+    for (int col = 0; col < 6; ++col) {
+      const double a = M(rj, col), b = M(rk, col);
+      M(rj, col) = c * a - s * b;
+      M(rk, col) = s * a + c * b;
+    }
+  }
+  for (int off = 0; off < 6; off += 3) {  // columns: M <- M diag(E, E)
+    const int cj = j + off, ck = k + off;
+    for (int row = 0; row < 6; ++row) {
+      const double a = M(row, cj), b = M(row, ck);
+      M(row, cj) = c * a - s * b;
+      M(row, ck) = s * a + c * b;
+    }
+  }
+  const Mat3 S = skew(X.r);
+  const Mat3 A = M.topLeftCorner<3, 3>(), B = M.topRightCorner<3, 3>(), D = M.bottomRightCorner<3, 3>();
+  const Mat3 SD = S * D;
+  const Mat3 BS = B * S;
+  const Mat3 Bs = B + SD;
+  Mat6 out;
+  out.topLeftCorner<3, 3>() = A - BS - BS.transpose() - SD * S;
+  out.topRightCorner<3, 3>() = Bs;
+  out.bottomLeftCorner<3, 3>() = Bs.transpose();
+  out.bottomRightCorner<3, 3>() = D;
+  return out;
+}
+
 }  // namespace omnileap::spatial

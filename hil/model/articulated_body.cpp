@@ -88,10 +88,10 @@ void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const V
     const Mat6 Ia = IA[k] - Dinv[k] * U[k] * U[k].transpose();
     const Vec6 pa = pA[k] + Ia * c[k] + (Dinv[k] * u[k]) * U[k];
     if (l.parent < 0) {
-      IA0 += spatial::transformInertiaToParent(X[k], Ia);
+      IA0 += spatial::transformInertiaToParentAboutAxis(X[k], ax, Ia);
       pA0 += X[k].transposeApplyForce(pa);
     } else {
-      IA[l.parent] += spatial::transformInertiaToParent(X[k], Ia);
+      IA[l.parent] += spatial::transformInertiaToParentAboutAxis(X[k], ax, Ia);
       pA[l.parent] += X[k].transposeApplyForce(pa);
     }
   }

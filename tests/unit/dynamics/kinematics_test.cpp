@@ -150,6 +150,23 @@ TEST(Spatial, TransformOperationsMatchTheirMatrices) {
     const Mat6 Ip = spatial::transformInertiaToParent(X, I.matrix());
     EXPECT_LT((Ip - M.transpose() * I.matrix() * M).norm(), 1e-12);
     EXPECT_LT((I * a - I.matrix() * a).norm(), 1e-13);
+    // The coordinate-axis fast path on a joint transform, every axis and
+    // sign, on a general symmetric (articulated-like) 6x6.
+    Mat6 G;
+    for (int r = 0; r < 6; ++r)
+      for (int q = 0; q < 6; ++q) G(r, q) = u(rng);
+    G = (G * G.transpose()).eval();
+    for (int axis = 0; axis < 3; ++axis) {
+      for (double sign : {1.0, -1.0}) {
+        Vec3 ax = Vec3::Zero();
+        ax[axis] = sign;
+        spatial::Transform J;
+        J.E = spatial::rotationAboutAxisTransposed(ax, 3.0 * u(rng));
+        J.r = X.r;
+        const Mat6 Mj = J.matrix();
+        EXPECT_LT((spatial::transformInertiaToParentAboutAxis(J, axis, G) - Mj.transpose() * G * Mj).norm(), 1e-12);
+      }
+    }
     // compose(a, b) == a * b.
     spatial::Transform Y;
     Y.E = Rr;
