@@ -10,6 +10,7 @@
 // runs emulator.tick(1 ms), forwards the replies back and increments k.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -64,6 +65,7 @@ class Rig {
   int64_t tick() const { return tick_; }
   hil::RobotSimulator& sim() { return *sim_; }
   hil::ActuatorEmulator& emu() { return *emu_; }
+  const hil::ActuatorEmulator& emu() const { return *emu_; }
   fw::RobotIo& io() { return *io_; }
   can::InProcBus& firmwareEnd(int bus) { return fw_[bus].a(); }
   // A frame straight to RobotIo's end of `bus` (not recorded by the tap).
@@ -95,6 +97,23 @@ class Rig {
   int64_t tick_ = 0;
   std::vector<Tapped> to_model_, to_fw_;
 };
+
+// Powered-off robot: placed on its trunk with the thighs pointing back and
+// the knees folded (hip -2.0, knee 2.5). With zero torque the model comes
+// to rest within ~0.8 s with every joint inside the configured limits.
+// (From a stand the model, which has no joint end stops, folds its knees
+// to ~3.2 rad, beyond the 2.8 rad a real knee reaches.)
+inline void placeLyingDown(hil::RobotSimulator& sim) {
+  dyn::RobotState x;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    x.q[3 * leg + 1] = -2.0;
+    x.q[3 * leg + 2] = 2.5;
+  }
+  double low = 0.0;
+  for (int leg = 0; leg < kNumLegs; ++leg) low = std::fmin(low, kin::footInBody(leg, x.q.segment<3>(3 * leg)).z());
+  x.position = Vec3(0, 0, std::fmax(-low, 0.05) + 0.005);
+  sim.reset(x);
+}
 
 inline ActuatorCommand standPd(double kp, double kd) {
   ActuatorCommand c;

@@ -120,21 +120,9 @@ struct StartupRig {
   double max_abs_tau[kNumJoints] = {};
 
   StartupRig() {
-    // Powered-off robot: placed on its trunk with the thighs pointing back
-    // and the knees folded, then 0.8 s with every board in REST mode (no
-    // torque) so it comes to rest however it falls. (From a stand the
-    // model, which has no joint end stops, folds its knees to ~3.2 rad,
-    // beyond the 2.8 rad a real knee reaches; from this posture it stays
-    // inside the joint limits.)
-    dyn::RobotState x;
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      x.q[3 * leg + 1] = -2.0;
-      x.q[3 * leg + 2] = 2.5;
-    }
-    double low = 0.0;
-    for (int leg = 0; leg < kNumLegs; ++leg) low = std::fmin(low, kin::footInBody(leg, x.q.segment<3>(3 * leg)).z());
-    x.position = Vec3(0, 0, std::fmax(-low, 0.05) + 0.005);
-    r.sim().reset(x);
+    // Powered-off robot on the ground, then 0.8 s with every board in REST
+    // mode (no torque) so it comes to rest however it falls.
+    rig::placeLyingDown(r.sim());
     for (int k = 0; k < 800; ++k) r.emu().tick();
     seq.start();
   }
