@@ -65,11 +65,13 @@ void StartupSequence::fail(StartupFault f, int joint, int64_t tick, const char* 
 bool StartupSequence::checkReplies(const IoHealth& h) {
   for (int j = 0; j < kNumJoints; ++j) {
     if (enter_tick_[j] < 0) continue;
-    const int64_t since = h.last_reply_tick[j] > enter_tick_[j] ? h.last_reply_tick[j] : enter_tick_[j];
-    if (h.tick - since > p_.reply_timeout_ticks) {
+    const bool answered = h.last_reply_tick[j] > enter_tick_[j];
+    const int64_t since = answered ? h.last_reply_tick[j] : enter_tick_[j];
+    const int limit = answered ? p_.lost_timeout_ticks : p_.reply_timeout_ticks;
+    if (h.tick - since > limit) {
       char what[80];
-      if (h.last_reply_tick[j] > enter_tick_[j])
-        std::snprintf(what, sizeof(what), "replies stopped (none for %d ticks)", p_.reply_timeout_ticks);
+      if (answered)
+        std::snprintf(what, sizeof(what), "replies stopped (none for %d ticks)", p_.lost_timeout_ticks);
       else
         std::snprintf(what, sizeof(what), "no reply within %d ticks of its enter-motor-mode frame",
                       p_.reply_timeout_ticks);

@@ -21,7 +21,8 @@
 //   kFault           damped command; faultText() names the motor/joint.
 // From kEnterMotorMode on, every tick sends a command to all 12 motors
 // (zero torque until kStandUp), so every motor answers every tick; a motor
-// silent for longer than reply_timeout_ticks at any point is a fault.
+// that has answered once and then stays silent for longer than
+// lost_timeout_ticks is a fault.
 //
 // Caller, per tick (after io.receive(tick, t)):
 //   const StartupOutput& o = seq.tick(io.health(), io.sensors());

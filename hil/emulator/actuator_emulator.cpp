@@ -65,7 +65,8 @@ void ActuatorEmulator::tick(double dt) {
   // CAN timeout and the joint-space command the model applies.
   for (int j = 0; j < kNumJoints; ++j) {
     Motor& m = motor_[j];
-    if (m.pending_replies == 0 && ++m.idle_ticks == cfg_.can_timeout_ticks && m.motor_mode) {
+    if (m.pending_replies == 0 && m.idle_ticks < cfg_.can_timeout_ticks &&
+        ++m.idle_ticks == cfg_.can_timeout_ticks && m.motor_mode) {
       m.cmd.kp = 0.0;
       m.cmd.kd = 0.0;
       m.cmd.tau_ff = 0.0;

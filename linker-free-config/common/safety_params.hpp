@@ -41,7 +41,8 @@ inline constexpr SafetyParams kSafety{
 
 struct StartupParams {
   int enter_spacing_ticks;        // at most one motor per bus enters motor mode per this many ticks
-  int reply_timeout_ticks;        // a motor must answer within this after its enter frame / any tick later
+  int reply_timeout_ticks;        // a motor must answer within this after its enter frame
+  int lost_timeout_ticks;         // after its first answer: silent for longer -> fault
   int hold_ticks;                 // zero-torque hold reading the initial posture
   int standup_ticks;              // interpolation from the measured to the standing posture
   int settle_ticks;               // PD hold at the standing posture before the hand-over
@@ -58,6 +59,7 @@ struct StartupParams {
 inline constexpr StartupParams kStartup{
     20,      // enter spacing
     50,      // reply timeout
+    5,       // lost timeout (= the supervisor's motor watchdog)
     200,     // hold
     1500,    // stand-up
     500,     // settle

@@ -200,9 +200,11 @@ TEST(StartupSequence, MotorLostDuringTheStandUpIsNamed) {
   while (R.seq.state() != StartupState::kStandUp && n++ < 1000) R.tick();
   ASSERT_EQ(R.seq.state(), StartupState::kStandUp);
   for (int k = 0; k < 300; ++k) R.tick();
-  R.r.emu().setDropReplies(11, true);  // RL_knee
+  const int64_t d = R.r.tick();
+  R.r.emu().setDropReplies(11, true);  // RL_knee: its last reply arrives in tick d
   while (!R.seq.failed() && n++ < 2000) R.tick();
   ASSERT_TRUE(R.seq.failed());
+  EXPECT_EQ(R.seq.stateSinceTick(), d + SP.lost_timeout_ticks + 1);
   EXPECT_EQ(R.seq.faultJoint(), 11);
   EXPECT_NE(std::strstr(R.seq.faultText(), "RL_knee"), nullptr) << R.seq.faultText();
   EXPECT_NE(std::strstr(R.seq.faultText(), "replies stopped"), nullptr) << R.seq.faultText();
