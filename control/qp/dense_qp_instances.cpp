@@ -7,5 +7,5 @@ namespace omnileap::qp {
 template class DenseQpSolver<12, 20>;  // VMC ground-reaction forces
 template class DenseQpSolver<18, 26>;
 template class DenseQpSolver<3, 5>;
-template class DenseQpSolver<1, 1>;
+template class DenseQpSolver<4, 8>;
 }  // namespace omnileap::qp

@@ -4,12 +4,17 @@
 // Notation (Goldfarb & Idnani 1983). Every active row k has a normal
 // n_k = s_k a_k (s_k = +1 at the lower bound or an equality, -1 at the upper
 // bound) and reads n_k'x >= b_k. With H = L L', the solver keeps
-//   J = L^-T Q   (J J' = H^-1, updated by Givens rotations, never refactored)
+//   J = L^-T Q   (J J' = H^-1; updated, never refactored)
 //   J1' N_act = R  (upper triangular, q x q),  J2 = the last N - q columns of J
 // so the primal step of a new normal n is z = J2 J2' n and the change of the
 // active multipliers is r = R^-1 J1' n. The iterate is always dual feasible
 // (multipliers of active inequalities >= 0); each step adds the most
 // violated row or removes the row whose multiplier would turn negative.
+//
+// Speed (see README): every loop runs over whole fixed-size columns so the
+// compiler vectorises it (J, L and A are column-major); an addition
+// updates J2 with one Householder reflection built from the step z already
+// computed (not N - q Givens rotations); only a removal uses Givens.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,6 +34,7 @@ class DenseQpSolver {
  public:
   using MatN = Eigen::Matrix<double, N, N>;
   using VecN = Eigen::Matrix<double, N, 1>;
+  using VecM = Eigen::Matrix<double, M, 1>;
 
   // Cold solve. Returns s.status. On kInfeasible / kBadInput, x = 0 and y = 0;
   // on kIterationLimit, x is the last (dual-feasible, primal-infeasible) iterate.
@@ -52,17 +58,16 @@ class DenseQpSolver {
   static constexpr int kM = M > 0 ? M : 1;  // arrays of size zero are not C++
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
-  bool factor(const MatN& H);                              // L, then J = L^-T
-  bool validate(const QpProblem<N, M>& p) const;           // finite, lb <= ub
-  void loadRows(const QpProblem<N, M>& p);                 // sparsity of each row
-  double rowDot(int i, const VecN& x) const;               // a_i' x over nonzeros
-  void normalTimesJ(int i, double sgn, VecN& d) const;     // d = J' (sgn a_i)
-  bool addActive(int row, int8_t side, VecN& d);           // Givens on J, new R column
-  void dropActive(int k);                                  // remove k, restore R
+  QpStatus checkInput(const QpProblem<N, M>& p);  // also fills l1_, absb_, row_state_
+  bool factor(const MatN& H);                     // L, then J = L^-T
+  void addActive(int row, int8_t side, VecN& d, double d2sq, const VecN& z);
+  void dropActive(int k);
   // One add attempt of row i on `side`: partial steps drop rows until the row
   // is added (returns 0), the problem is infeasible (1), iterations run out (2)
   // or the row is skipped as satisfied within rounding (3).
-  int addRow(int i, int8_t side, double b, VecN& x);
+  int addRow(const QpProblem<N, M>& p, int i, int8_t side, VecN& x);
+  // Most violated inactive row (violation / |a_i|_1), or -1.
+  int mostViolated(const QpProblem<N, M>& p, const VecN& x, int8_t& side);
   void finish(const QpProblem<N, M>& p, const VecN& x, QpStatus st, QpSolution<N, M>& s);
 
   MatN L_, J_, R_;
@@ -72,12 +77,9 @@ class DenseQpSolver {
   int8_t act_side_[N];  // +1 lower bound, -1 upper bound, 0 equality
   double u_[N + 1];
   // Rows: state (0 free, +1 active at lb, -1 active at ub, 2 equality active,
-  // 3 redundant equality, 4 skipped until x moves) and nonzeros.
+  // 3 redundant equality, 4 skipped until x moves), |a_i|_1, max finite |bound|.
   int8_t row_state_[kM];
-  int nnz_[kM];
-  int nz_col_[kM][N];
-  double nz_val_[kM][N];
-  double row_l1_[kM];
+  VecM l1_, absb_, ax_;
   int iter_ = 0;
   int max_iter_ = 3 * (N + M);
 };
@@ -88,120 +90,83 @@ namespace detail {
 template <typename V>
 inline double maxAbs(const V& v) {
   double m = 0;
-  for (int i = 0; i < int(v.size()); ++i) m = std::fmax(m, std::fabs(v(i)));
+  for (int i = 0; i < int(v.size()); ++i) {
+    const double a = std::fabs(v(i));
+    m = a > m ? a : m;
+  }
   return m;
-}
-template <typename V>
-inline double dot(const V& a, const V& b) {
-  double s = 0;
-  for (int i = 0; i < int(a.size()); ++i) s += a(i) * b(i);
-  return s;
-}
-template <typename Mat>
-inline bool finite(const Mat& m) {
-  double acc = 0;  // NaN or Inf anywhere makes the product sum non-finite
-  for (int j = 0; j < int(m.cols()); ++j)
-    for (int i = 0; i < int(m.rows()); ++i) acc += m(i, j) * 0.0;
-  return acc == 0.0;
 }
 }  // namespace detail
 
 template <int N, int M>
-bool DenseQpSolver<N, M>::validate(const QpProblem<N, M>& p) const {
-  if (!detail::finite(p.H) || !detail::finite(p.g) || !detail::finite(p.A)) return false;
-  for (int i = 0; i < M; ++i) {
-    if (std::isnan(p.lb(i)) || std::isnan(p.ub(i)) || p.lb(i) > p.ub(i)) return false;
+QpStatus DenseQpSolver<N, M>::checkInput(const QpProblem<N, M>& p) {
+  // NaN or Inf anywhere makes 0 * value NaN: accumulate column-wise (vector
+  // operations, no reduction) and test the few sums at the end.
+  VecN acc_n = 0.0 * p.g;
+  for (int j = 0; j < N; ++j) acc_n += 0.0 * p.H.col(j);
+  VecM acc_m = VecM::Zero();
+  l1_.setZero();
+  for (int j = 0; j < N; ++j) {
+    acc_m += 0.0 * p.A.col(j);
+    l1_ += p.A.col(j).cwiseAbs();
   }
-  return true;
+  bool finite = true;
+  for (int j = 0; j < N; ++j) finite = finite && acc_n(j) == 0.0;
+  for (int i = 0; i < M; ++i) finite = finite && acc_m(i) == 0.0;
+  if (!finite) return QpStatus::kBadInput;
+  bool impossible = false;
+  for (int i = 0; i < M; ++i) {
+    const double lo = p.lb(i), hi = p.ub(i);
+    if (!(lo <= hi)) return QpStatus::kBadInput;  // NaN or lb > ub
+    impossible = impossible || lo == kInf || hi == -kInf;
+    const double alo = lo > -kInf ? std::fabs(lo) : 0.0, ahi = hi < kInf ? std::fabs(hi) : 0.0;
+    absb_(i) = alo > ahi ? alo : ahi;
+    row_state_[i] = 0;
+  }
+  return impossible ? QpStatus::kInfeasible : QpStatus::kOptimal;
 }
 
 template <int N, int M>
 bool DenseQpSolver<N, M>::factor(const MatN& H) {
   double max_diag = 0;
-  for (int j = 0; j < N; ++j) max_diag = std::fmax(max_diag, std::fabs(H(j, j)));
+  for (int j = 0; j < N; ++j) max_diag = H(j, j) > max_diag ? H(j, j) : max_diag;
   const double tol = kPdTol * max_diag;
-  // Lower Cholesky factor, column by column.
+  // Left-looking Cholesky on whole columns: entries above the diagonal of L_
+  // become garbage and are never read; entries i >= j are exact.
+  L_ = H;
+  double inv_diag[N];
   for (int j = 0; j < N; ++j) {
-    double d = H(j, j);
-    for (int k = 0; k < j; ++k) d -= L_(j, k) * L_(j, k);
+    for (int k = 0; k < j; ++k) L_.col(j) -= L_(j, k) * L_.col(k);
+    const double d = L_(j, j);
     if (!(d > tol)) return false;
-    const double ljj = std::sqrt(d);
-    L_(j, j) = ljj;
-    const double inv = 1.0 / ljj;
-    for (int i = j + 1; i < N; ++i) {
-      double v = H(i, j);
-      for (int k = 0; k < j; ++k) v -= L_(i, k) * L_(j, k);
-      L_(i, j) = v * inv;
-    }
+    inv_diag[j] = 1.0 / std::sqrt(d);
+    L_.col(j) *= inv_diag[j];
   }
-  // J = L^-T: column i of J is row i of L^-1 (upper triangular).
+  // J = L^-T: column i of J is row i of L^-1, from L X = I row by row.
   J_.setZero();
-  for (int j = 0; j < N; ++j) {
-    J_(j, j) = 1.0 / L_(j, j);
-    for (int i = j + 1; i < N; ++i) {
-      double v = 0;
-      for (int k = j; k < i; ++k) v -= L_(i, k) * J_(j, k);
-      J_(j, i) = v / L_(i, i);
-    }
+  for (int i = 0; i < N; ++i) {
+    J_(i, i) = 1.0;
+    for (int k = 0; k < i; ++k) J_.col(i) -= L_(i, k) * J_.col(k);
+    J_.col(i) *= inv_diag[i];
   }
   return true;
 }
 
 template <int N, int M>
-void DenseQpSolver<N, M>::loadRows(const QpProblem<N, M>& p) {
-  for (int i = 0; i < M; ++i) {
-    int c = 0;
-    double l1 = 0;
-    for (int j = 0; j < N; ++j) {
-      const double v = p.A(i, j);
-      if (v != 0.0) {
-        nz_col_[i][c] = j;
-        nz_val_[i][c] = v;
-        ++c;
-        l1 += std::fabs(v);
-      }
-    }
-    nnz_[i] = c;
-    row_l1_[i] = l1;
-    row_state_[i] = 0;
-  }
-}
-
-template <int N, int M>
-double DenseQpSolver<N, M>::rowDot(int i, const VecN& x) const {
-  double v = 0;
-  for (int k = 0; k < nnz_[i]; ++k) v += nz_val_[i][k] * x(nz_col_[i][k]);
-  return v;
-}
-
-template <int N, int M>
-void DenseQpSolver<N, M>::normalTimesJ(int i, double sgn, VecN& d) const {
-  d.setZero();
-  for (int k = 0; k < nnz_[i]; ++k) d += (sgn * nz_val_[i][k]) * J_.row(nz_col_[i][k]).transpose();
-}
-
-template <int N, int M>
-bool DenseQpSolver<N, M>::addActive(int row, int8_t side, VecN& d) {
-  // Rotate d(q+1..N-1) into d(q), applying the same rotations to J's columns.
-  for (int j = N - 1; j > q_; --j) {
-    const double a = d(j - 1), b = d(j);
-    if (b == 0.0) continue;
-    const double h = std::hypot(a, b);
-    const double c = a / h, sn = b / h;
-    d(j - 1) = h;
-    d(j) = 0;
-    for (int k = 0; k < N; ++k) {
-      const double x0 = J_(k, j - 1), x1 = J_(k, j);
-      J_(k, j - 1) = c * x0 + sn * x1;
-      J_(k, j) = -sn * x0 + c * x1;
-    }
-  }
-  if (std::fabs(d(q_)) <= 0.0) return false;
-  for (int k = 0; k <= q_; ++k) R_(k, q_) = d(k);
+void DenseQpSolver<N, M>::addActive(int row, int8_t side, VecN& d, double d2sq, const VecN& z) {
+  // Householder reflection P = I - beta v v' with v = d2 + alpha e_q maps
+  // d2 = J2'n onto -alpha e_q; J2 <- J2 P. J2 v = z + alpha J(:, q).
+  const double nrm = std::sqrt(d2sq);
+  const double alpha = d(q_) >= 0.0 ? nrm : -nrm;
+  const double beta = 1.0 / (nrm * (nrm + std::fabs(d(q_))));
+  const VecN w = z + alpha * J_.col(q_);
+  J_.col(q_) -= (beta * (d(q_) + alpha)) * w;
+  for (int j = q_ + 1; j < N; ++j) J_.col(j) -= (beta * d(j)) * w;
+  for (int k = 0; k < q_; ++k) R_(k, q_) = d(k);
+  R_(q_, q_) = -alpha;
   act_row_[q_] = row;
   act_side_[q_] = side;
   ++q_;
-  return true;
 }
 
 template <int N, int M>
@@ -213,11 +178,12 @@ void DenseQpSolver<N, M>::dropActive(int l) {
     u_[k] = u_[k + 1];
     for (int i = 0; i <= k + 1; ++i) R_(i, k) = R_(i, k + 1);
   }
-  // R(0..q-1, 0..q-2) is now upper Hessenberg from column l on.
+  // R(0..q-1, 0..q-2) is now upper Hessenberg from column l on: Givens
+  // rotations on rows k, k+1 of R and columns k, k+1 of J restore it.
   for (int k = l; k < q_ - 1; ++k) {
     const double a = R_(k, k), b = R_(k + 1, k);
     if (b == 0.0) continue;
-    const double h = std::hypot(a, b);
+    const double h = std::sqrt(a * a + b * b);
     const double c = a / h, sn = b / h;
     R_(k, k) = h;
     R_(k + 1, k) = 0;
@@ -226,38 +192,67 @@ void DenseQpSolver<N, M>::dropActive(int l) {
       R_(k, col) = c * x0 + sn * x1;
       R_(k + 1, col) = -sn * x0 + c * x1;
     }
-    for (int i = 0; i < N; ++i) {
-      const double x0 = J_(i, k), x1 = J_(i, k + 1);
-      J_(i, k) = c * x0 + sn * x1;
-      J_(i, k + 1) = -sn * x0 + c * x1;
-    }
+    const VecN j0 = J_.col(k);
+    J_.col(k) = c * j0 + sn * J_.col(k + 1);
+    J_.col(k + 1) = c * J_.col(k + 1) - sn * j0;
   }
   --q_;
 }
 
 template <int N, int M>
-int DenseQpSolver<N, M>::addRow(int i, int8_t side, double b, VecN& x) {
+int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, VecN& x) {
   // Normal n = sgn a_i, constraint n'x >= sgn b.
   const double sgn = side < 0 ? -1.0 : 1.0;
+  const double b = side < 0 ? p.ub(i) : p.lb(i);
   const double bn = sgn * b;
   const bool equality = side == 0;
+  // The row's nonzeros (rows have 1-3 in the VMC QP), found once.
+  int nz_col[N];
+  double nz_val[N];
+  int nnz = 0;
+  for (int k = 0; k < N; ++k) {
+    const double a = p.A(i, k);
+    nz_col[nnz] = k;
+    nz_val[nnz] = sgn * a;
+    nnz += a != 0.0 ? 1 : 0;
+  }
   double u_new = 0;
-  VecN d, z;
+  VecN d = VecN::Zero(), z = VecN::Zero();
   double r[N] = {};
   bool first = true;
   for (;;) {
-    normalTimesJ(i, sgn, d);
-    // Primal direction z = J2 d2 and its curvature n'z = |d2|^2.
-    double d2sq = 0, dsq = 0;
-    z.setZero();
-    for (int j = 0; j < N; ++j) {
-      dsq += d(j) * d(j);
-      if (j >= q_) {
-        d2sq += d(j) * d(j);
-        z += d(j) * J_.col(j);
-      }
+    // d = J'n over the nonzeros of n; slack of the row at x.
+    d.setZero();
+    double nx = 0;
+    for (int t = 0; t < nnz; ++t) {
+      d += nz_val[t] * J_.row(nz_col[t]).transpose();
+      nx += nz_val[t] * x(nz_col[t]);
     }
-    const bool dependent = d2sq <= kDepTol * kDepTol * dsq;
+    const double slack = nx - bn;  // < 0: violated
+    // Primal direction z = J2 d2 and its curvature n'z = |d2|^2.
+    double d2sq = 0, d1sq = 0;
+    for (int j = 0; j < q_; ++j) d1sq += d(j) * d(j);
+    z.setZero();
+    for (int j = q_; j < N; ++j) {
+      d2sq += d(j) * d(j);
+      z += d(j) * J_.col(j);
+    }
+    const bool dependent = d2sq <= kDepTol * kDepTol * (d1sq + d2sq);
+    if (dependent && first && !equality) {
+      // Dependent on the active rows and violated only by rounding (a
+      // degenerate vertex): skip the row until x moves instead of trading
+      // multipliers or declaring the problem infeasible. Only before any
+      // partial step: later, the row carries a multiplier.
+      const double tol = kSkipTol * (l1_(i) * detail::maxAbs(x) + std::fabs(b));
+      if (-slack <= tol) { row_state_[i] = 4; return 3; }
+    }
+    first = false;
+    if (equality && dependent) {
+      // A row in the span of the active equalities: redundant or contradictory.
+      const double tol = kFeasTol * (l1_(i) * detail::maxAbs(x) + std::fabs(b));
+      if (std::fabs(slack) <= tol) { row_state_[i] = 3; return 0; }
+      return 1;
+    }
     // Dual direction r = R^-1 d1 (back substitution).
     for (int k = q_ - 1; k >= 0; --k) {
       double v = d(k);
@@ -273,24 +268,7 @@ int DenseQpSolver<N, M>::addRow(int i, int8_t side, double b, VecN& x) {
         if (t < t1) { t1 = t; l = k; }
       }
     }
-    const double slack = sgn * rowDot(i, x) - bn;  // < 0: violated
-    double t2 = kInf;
-    if (!dependent) t2 = -slack / d2sq;
-    if (dependent && first && !equality) {
-      // Dependent on the active rows and violated only by rounding (a
-      // degenerate vertex): skip the row until x moves instead of trading
-      // multipliers or declaring the problem infeasible. Only before any
-      // partial step: later, the row carries a multiplier.
-      const double tol = kSkipTol * (row_l1_[i] * detail::maxAbs(x) + std::fabs(b));
-      if (-slack <= tol) { row_state_[i] = 4; return 3; }
-    }
-    first = false;
-    if (equality && dependent) {
-      // A row in the span of the active equalities: redundant or contradictory.
-      const double tol = kFeasTol * (row_l1_[i] * detail::maxAbs(x) + std::fabs(b));
-      if (std::fabs(slack) <= tol) { row_state_[i] = 3; return 0; }
-      return 1;
-    }
+    const double t2 = dependent ? kInf : -slack / d2sq;
     if (t1 == kInf && t2 == kInf) return 1;
     if (iter_ >= max_iter_) return 2;
     ++iter_;
@@ -300,12 +278,35 @@ int DenseQpSolver<N, M>::addRow(int i, int8_t side, double b, VecN& x) {
     u_new += t;
     if (t2 <= t1) {
       u_[q_] = u_new;
-      if (!addActive(i, side, d)) return 1;
+      addActive(i, side, d, d2sq, z);
       row_state_[i] = equality ? int8_t(2) : side;
       return 0;
     }
     dropActive(l);
   }
+}
+
+template <int N, int M>
+int DenseQpSolver<N, M>::mostViolated(const QpProblem<N, M>& p, const VecN& x, int8_t& side) {
+  ax_.setZero();
+  for (int j = 0; j < N; ++j) ax_ += x(j) * p.A.col(j);
+  const double xinf = detail::maxAbs(x);
+  int best = -1;
+  double best_v = 0;
+  for (int i = 0; i < M; ++i) {
+    if (row_state_[i] != 0) continue;
+    const double lo = p.lb(i) - ax_(i), hi = ax_(i) - p.ub(i);
+    const double v = lo > hi ? lo : hi;
+    if (!(v > kFeasTol * (l1_(i) * xinf + absb_(i)))) continue;
+    // Scale by the row's size so that scaled copies of a row rank alike.
+    const double sc = v / l1_(i);
+    if (sc > best_v) {
+      best_v = sc;
+      best = i;
+      side = lo > hi ? int8_t(1) : int8_t(-1);
+    }
+  }
+  return best;
 }
 
 template <int N, int M>
@@ -325,14 +326,12 @@ void DenseQpSolver<N, M>::finish(const QpProblem<N, M>& p, const VecN& x, QpStat
     const double u = act_side_[k] != 0 && u_[k] < 0.0 ? 0.0 : u_[k];
     s.y(act_row_[k]) = act_side_[k] < 0 ? u : -u;
   }
-  // 1/2 x'Hx + g'x from the lower triangle of H.
-  double quad = 0;
-  for (int j = 0; j < N; ++j) {
-    double off = 0;
-    for (int i = j + 1; i < N; ++i) off += p.H(i, j) * x(i);
-    quad += x(j) * (0.5 * p.H(j, j) * x(j) + off);
-  }
-  s.objective = quad + detail::dot(p.g, x);
+  // 1/2 x'Hx + g'x with H x formed column by column.
+  VecN hx = VecN::Zero();
+  for (int j = 0; j < N; ++j) hx += x(j) * p.H.col(j);
+  double obj = 0;
+  for (int j = 0; j < N; ++j) obj += x(j) * (0.5 * hx(j) + p.g(j));
+  s.objective = obj;
 }
 
 template <int N, int M>
@@ -340,63 +339,32 @@ QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& 
   iter_ = 0;
   q_ = 0;
   VecN x = VecN::Zero();
-  if (!validate(p) || !factor(p.H)) {
-    finish(p, x, QpStatus::kBadInput, s);
+  QpStatus st = checkInput(p);
+  if (st == QpStatus::kOptimal && !factor(p.H)) st = QpStatus::kBadInput;
+  if (st != QpStatus::kOptimal) {
+    finish(p, x, st, s);
     return s.status;
   }
-  loadRows(p);
-  // Rows that no x satisfies.
-  for (int i = 0; i < M; ++i) {
-    if (p.lb(i) == kInf || p.ub(i) == -kInf) {
-      finish(p, x, QpStatus::kInfeasible, s);
-      return s.status;
-    }
-  }
-  // Unconstrained optimum x = -J J' g.
-  // (Loops, not Eigen products: no dynamic-size kernels for large N.)
-  x.setZero();
+  // Unconstrained optimum x = -J J'g (J is still upper triangular here).
   for (int j = 0; j < N; ++j) {
     double v = 0;
-    for (int k = 0; k < N; ++k) v += J_(k, j) * p.g(k);
+    for (int k = 0; k <= j; ++k) v += J_(k, j) * p.g(k);
     x -= v * J_.col(j);
   }
   // Equalities first: they are never removed.
   for (int i = 0; i < M; ++i) {
     if (p.lb(i) != p.ub(i)) continue;
-    const int rc = addRow(i, 0, p.lb(i), x);
+    const int rc = addRow(p, i, 0, x);
     if (rc != 0) {
       finish(p, x, rc == 1 ? QpStatus::kInfeasible : QpStatus::kIterationLimit, s);
       return s.status;
     }
   }
   for (;;) {
-    // Most violated inactive row (violation scaled by the row's 1-norm).
-    const double xinf = detail::maxAbs(x);
-    int best = -1;
-    int8_t best_side = 0;
-    double best_v = 0;
-    for (int i = 0; i < M; ++i) {
-      if (row_state_[i] != 0) continue;
-      const double ax = rowDot(i, x);
-      const double lo = p.lb(i), hi = p.ub(i);
-      double v = 0;
-      int8_t side = 0;
-      if (ax < lo) {
-        v = lo - ax;
-        side = 1;
-        if (v <= kFeasTol * (row_l1_[i] * xinf + std::fabs(lo))) continue;
-      } else if (ax > hi) {
-        v = ax - hi;
-        side = -1;
-        if (v <= kFeasTol * (row_l1_[i] * xinf + std::fabs(hi))) continue;
-      } else {
-        continue;
-      }
-      v /= row_l1_[i] > 0 ? row_l1_[i] : 1.0;
-      if (v > best_v) { best_v = v; best = i; best_side = side; }
-    }
+    int8_t side = 0;
+    const int best = mostViolated(p, x, side);
     if (best < 0) break;
-    const int rc = addRow(best, best_side, best_side > 0 ? p.lb(best) : p.ub(best), x);
+    const int rc = addRow(p, best, side, x);
     if (rc == 3) continue;
     if (rc == 0) {
       for (int i = 0; i < M; ++i)
