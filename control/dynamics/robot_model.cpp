@@ -80,12 +80,8 @@ RobotModel::RobotModel() {
   }
   total_mass_ = base_.m;
   for (const LinkModel& l : links_) total_mass_ += l.inertia.m;
-}
-
-Vec6 RobotModel::motionSubspace(int k) const {
-  Vec6 S = Vec6::Zero();
-  S[links_[k].axis_index] = links_[k].axis_sign;
-  return S;
+  base_matrix_ = base_.matrix();
+  for (LinkModel& l : links_) l.inertia_matrix = l.inertia.matrix();
 }
 
 spatial::Transform RobotModel::jointTransform(int k, double q) const {

@@ -50,6 +50,7 @@ struct LinkModel {
   int axis_index = 0;              // joint axis = axis_sign * unit vector axis_index
   double axis_sign = 1.0;          //   (abad +x; hip, knee -y), link frame
   spatial::RigidInertia inertia;   // link (+ carried rotor) about the link origin
+  Mat6 inertia_matrix = Mat6::Zero();  // the same as a 6x6 (precomputed for ABA)
   double armature = 0.0;           // reflected rotor inertia, kg m^2
 };
 
@@ -82,11 +83,16 @@ class RobotModel {
   // ---- the tree, for other algorithms (hil/model ABA) ----
   const LinkModel& link(int k) const { return links_[k]; }
   const spatial::RigidInertia& baseInertia() const { return base_; }  // trunk + abad rotors, body frame
+  const Mat6& baseInertiaMatrix() const { return base_matrix_; }
   Vec3 footOffset(int leg) const { return foot_offset_[leg]; }  // foot point in the knee-link frame
   double gravity() const { return gravity_; }
   void setGravity(double g) { gravity_ = g; }  // magnitude along -z_world (tests: 0 for free flight)
   // Joint motion subspace of link k in its own frame: [axis; 0].
-  Vec6 motionSubspace(int k) const;
+  Vec6 motionSubspace(int k) const {
+    Vec6 S = Vec6::Zero();
+    S[links_[k].axis_index] = links_[k].axis_sign;
+    return S;
+  }
   // Joint transform link <- parent at joint angle q.
   spatial::Transform jointTransform(int k, double q) const;
   void kinematics(const RobotState& s, TreeKinematics& kin) const;
@@ -97,6 +103,7 @@ class RobotModel {
  private:
   LinkModel links_[kNumLinks];
   spatial::RigidInertia base_;
+  Mat6 base_matrix_ = Mat6::Zero();
   Vec3 foot_offset_[kNumLegs];
   double gravity_ = 9.81;
   double total_mass_ = 0.0;

@@ -60,7 +60,7 @@ void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const V
     const Vec6 vJ = m.motionSubspace(k) * s.qd[k];
     v[k] = X[k].applyMotion(l.parent < 0 ? v0 : v[l.parent]) + vJ;
     c[k] = spatial::crossMotion(v[k], vJ);
-    IA[k] = l.inertia.matrix();
+    IA[k] = l.inertia_matrix;
     pA[k] = spatial::crossForce(v[k], l.inertia * v[k]);
   }
   if (foot_force_world != nullptr) {
@@ -72,7 +72,7 @@ void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const V
       pA[k] -= spatial::make6(m.footOffset(leg).cross(f), f);
     }
   }
-  Mat6 IA0 = m.baseInertia().matrix();
+  Mat6 IA0 = m.baseInertiaMatrix();
   Vec6 pA0 = spatial::crossForce(v0, m.baseInertia() * v0);
 
   // Pass 2: articulated inertias, leaves to root.
