@@ -48,6 +48,15 @@ FirmwareApp::FirmwareApp(can::CanBus* const (&buses)[kIoBuses], platform::Clock&
   status_.write(s);
 }
 
+void FirmwareApp::restart() {
+  sup_ = SafetySupervisor();
+  sched_.clearConsecutive();
+  mode_ = AppMode::kStartup;
+  startup_sent_tick_ = -1;
+  stand_since_ = -1.0;
+  ++restarts_;
+}
+
 void FirmwareApp::onOverrunSafe(void* self, int /*stage*/) {
   auto* a = static_cast<FirmwareApp*>(self);
   ++a->overrun_safe_;

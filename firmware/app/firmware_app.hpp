@@ -67,6 +67,12 @@ class FirmwareApp {
   AppMode mode() const { return mode_; }
   int64_t tickIndex() const { return tick_; }
   void readStatus(AppStatus& out) const { status_.read(out); }
+  // Between ticks, control thread only: leave SAFE / FAILED and run the
+  // start-up hand-over again (controller reset at the measured pose, a fresh
+  // supervisor armed). For test rigs whose model was reset standing (the
+  // --timing run after a fall); a real robot is restarted by power-cycling.
+  void restart();
+  int restarts() const { return restarts_; }
   // Jumps the program has issued.
   int jumpsIssued() const { return issued_; }
 
@@ -107,6 +113,7 @@ class FirmwareApp {
   int64_t startup_sent_tick_ = -1;
   int next_ = 0;               // next program entry
   int issued_ = 0;
+  int restarts_ = 0;
   double stand_since_ = -1.0;
 };
 

@@ -31,6 +31,7 @@ struct StateRow {
   double q[kNumJoints], qd[kNumJoints], tau[kNumJoints], tau_ff[kNumJoints];
 };
 
+inline constexpr int kLogBusNames = 5;  // 4 actuator buses + the IMU bus
 inline constexpr size_t kFrameRingCapacity = 1u << 14;  // 16384 frames = ~0.6 s of traffic
 inline constexpr size_t kRowRingCapacity = 1u << 11;    // 2048 rows = 2 s
 

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# omnileap-fw command line: --help, a short --timing run against the built-in
+# model writing JSON with the required keys, bad options, and a SocketCAN
+# interface that does not exist on this host.
+set -u
+BIN=build/bin/omnileap-fw
+if [ ! -x "$BIN" ]; then
+  echo "omnileap_fw_cli: $BIN not built"; exit 1
+fi
+if ! command -v python3 >/dev/null; then
+  echo "python3 not found: cannot check the JSON"; exit 77
+fi
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+# --help: exit 0, names the bus options and --timing.
+out=$("$BIN" --help) || fail "--help exited non-zero"
+for w in --sim --can --slcan --program --timing --paced --stress --json --log-can --log-csv; do
+  grep -q -- "$w" <<<"$out" || fail "--help does not mention $w"
+done
+
+# --timing 3000 --sim --json: a JSON with the required keys. The exit status
+# is 0 or 3 (3 = a stage's max exceeded its budget, which a loaded shared
+# machine can cause); anything else is a failure.
+"$BIN" --timing 3000 --sim --no-rt --json "$tmp/t.json" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 0 ] || [ $rc -eq 3 ] || { cat "$tmp/err"; fail "--timing exited $rc"; }
+grep -q "can_rx" "$tmp/out" || fail "--timing printed no stage table"
+python3 - "$tmp/t.json" <<'PY' || fail "JSON check"
+import json, sys
+j = json.load(open(sys.argv[1]))
+need_stage = ["budget_ns", "min_ns", "median_ns", "p99_ns", "p999_ns", "max_ns", "overruns"]
+stages = j["stages"]
+for s in ["can_rx", "control", "safety", "can_tx", "log"]:
+    assert s in stages, "stage %s missing" % s
+for name, s in stages.items():
+    for k in need_stage:
+        assert k in s, "%s: %s missing" % (name, k)
+    assert s["min_ns"] <= s["median_ns"] <= s["p99_ns"] <= s["p999_ns"] <= s["max_ns"], name
+    assert s["budget_ns"] > 0, name
+for k in ["median_ns", "max_ns", "jitter_max_ns", "missed"]:
+    assert k in j["tick"], "tick.%s missing" % k
+assert j["ticks"] == 3000, j["ticks"]
+assert stages["control"]["runs"] == 3000
+assert "model" not in stages, "the model step is not a firmware stage"
+PY
+# The exit status 3 must agree with the JSON (some max over its budget).
+python3 - "$tmp/t.json" $rc <<'PY' || fail "exit status does not match the budgets in the JSON"
+import json, sys
+j = json.load(open(sys.argv[1])); rc = int(sys.argv[2])
+over = any(s["max_ns"] > s["budget_ns"] for s in j["stages"].values())
+assert (rc == 3) == over, (rc, over)
+PY
+
+# Bad options: non-zero with a message.
+for args in "--bogus" "--timing" "--timing abc --sim" "--sim --program 0:abc" "--sim --can vcan0" "" "--sim --paced"; do
+  # shellcheck disable=SC2086
+  "$BIN" $args >"$tmp/o" 2>"$tmp/e" && fail "'$args' exited 0"
+  [ -s "$tmp/e" ] || fail "'$args' printed no message"
+done
+"$BIN" --bogus 2>&1 | grep -q "unknown option '--bogus'" || fail "--bogus message"
+"$BIN" --sim --program "0:abc" 2>&1 | grep -q "jump 1" || fail "--program message does not name the jump"
+
+# A SocketCAN interface that does not exist here: a clear message naming it.
+if ip link show vcan0 >/dev/null 2>&1; then
+  echo "vcan0 exists on this host: cannot check the missing-interface message"; exit 77
+fi
+"$BIN" --can vcan0 --ticks 10 >"$tmp/o" 2>"$tmp/e" && fail "--can vcan0 exited 0"
+grep -q "vcan0" "$tmp/e" || { cat "$tmp/e"; fail "--can vcan0 message does not name vcan0"; }
+echo "omnileap_fw_cli: ok"

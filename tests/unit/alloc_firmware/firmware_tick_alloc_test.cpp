@@ -1,0 +1,144 @@
+// Zero heap allocations in the whole firmware tick: this binary replaces the
+// global operator new/delete and malloc/calloc/realloc/free with counting
+// versions (the pattern of tests/unit/alloc), builds the firmware exactly as
+// omnileap-fw --sim does (FirmwareApp on five in-process CAN buses, the
+// built-in model behind hil/emulator, the traffic/CSV log rings), and runs
+// 10,000 ticks of every stage (can_rx, control, safety, can_tx, log,
+// monitor) with a repeating jump program; the allocation counter must not
+// move, and every jump phase must have been run. Eigen's runtime guard is
+// off for the same span too (check build: its assertion is live).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <new>
+
+#include "drivers/can/inproc_bus.hpp"
+#include "firmware/app/firmware_app.hpp"
+#include "firmware/app/run_loop.hpp"
+#include "hil/emulator/actuator_emulator.hpp"
+#include "platform/clock.hpp"
+
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* __libc_calloc(size_t, size_t);
+extern "C" void* __libc_realloc(void*, size_t);
+extern "C" void __libc_free(void*);
+
+namespace {
+volatile long g_allocs = 0;
+volatile bool g_counting = false;
+inline void note() {
+  if (g_counting) g_allocs = g_allocs + 1;
+}
+}  // namespace
+
+extern "C" void* malloc(size_t n) {
+  note();
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(size_t a, size_t b) {
+  note();
+  return __libc_calloc(a, b);
+}
+extern "C" void* realloc(void* p, size_t n) {
+  note();
+  return __libc_realloc(p, n);
+}
+extern "C" void free(void* p) { __libc_free(p); }
+void* operator new(size_t n) {
+  note();
+  void* p = __libc_malloc(n ? n : 1);
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+void* operator new[](size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
+
+using namespace omnileap;
+
+namespace {
+
+struct Rig {
+  can::InProcLink l0{"sim0"}, l1{"sim1"}, l2{"sim2"}, l3{"sim3"}, l4{"sim4"};
+  can::CanBus* fw_side[fw::kIoBuses] = {&l0.a(), &l1.a(), &l2.a(), &l3.a(), &l4.a()};
+  can::CanBus* model_side[hil::kEmuBuses] = {&l0.b(), &l1.b(), &l2.b(), &l3.b(), &l4.b()};
+  hil::RobotSimulator sim;
+  hil::ActuatorEmulator emu{sim, model_side};
+  platform::MonotonicClock clock;
+  fw::LogRings rings;
+};
+
+struct Hook {
+  Rig* rig;
+  fw::FirmwareApp* app;
+  bool seen[6] = {false, false, false, false, false, false};
+  int restarts = 0;
+  static void after(void* p) {
+    auto* h = static_cast<Hook*>(p);
+    h->rig->emu.tick(1e-3);
+    h->seen[int(h->app->controller().status().phase)] = true;
+    // Drain the log rings as the logger thread would (pop never allocates).
+    fw::LoggedFrame f;
+    while (h->rig->rings.frames.pop(f)) {
+    }
+    fw::StateRow r;
+    while (h->rig->rings.rows.pop(r)) {
+    }
+    if (h->app->supervisor().safe()) {  // a fall: stand the model up, hand over again
+      h->rig->sim.resetStanding();
+      h->app->restart();
+      ++h->restarts;
+    }
+  }
+};
+
+}  // namespace
+
+TEST(FirmwareAlloc, CountingAllocatorCountsWhenArmed) {
+  g_allocs = 0;
+  g_counting = true;
+  void* p = std::malloc(16);
+  int* q = new int(3);
+  g_counting = false;
+  std::free(p);
+  delete q;
+  EXPECT_EQ(g_allocs, 2);
+}
+
+TEST(FirmwareAlloc, TenThousandFirmwareTicksWithJumps) {
+  static Rig rig;  // static storage, constructed before counting
+  rig.sim.resetStanding();
+  fw::AppConfig cfg;
+  char err[128];
+  ASSERT_TRUE(fw::parseJumpProgram("0:0.15,180:0.15,0:0.1:20", cfg.program, err, sizeof err)) << err;
+  cfg.program.repeat = true;
+  cfg.program.dwell_s = 0.3;
+  cfg.rings = &rig.rings;
+  static fw::FirmwareApp app(rig.fw_side, rig.clock, cfg);
+  Hook hook{&rig, &app};
+  fw::LoopHooks hooks;
+  hooks.after_tick = &Hook::after;
+  hooks.ctx = &hook;
+
+  g_allocs = 0;
+  g_counting = true;
+  Eigen::internal::set_is_malloc_allowed(false);
+  const uint64_t ran = fw::runLoop(app, rig.clock, 10000, false, hooks);
+  Eigen::internal::set_is_malloc_allowed(true);
+  g_counting = false;
+
+  EXPECT_EQ(ran, 10000u);
+  EXPECT_EQ(g_allocs, 0) << "heap allocations inside 10,000 firmware ticks";
+  EXPECT_EQ(app.mode(), fw::AppMode::kRun);
+  for (int ph = 0; ph < 5; ++ph) EXPECT_TRUE(hook.seen[ph]) << "phase " << jump::toString(jump::Phase(ph));
+  EXPECT_GE(app.jumpsIssued(), 5);
+  // Every stage ran (the monitor at 10 Hz: 1000 times).
+  const fw::Scheduler& s = app.scheduler();
+  for (int i = 0; i < s.stageCount(); ++i) {
+    fw::StageStats st;
+    s.readStage(i, st);
+    EXPECT_EQ(st.count + st.skipped, i == fw::kStageMonitor ? 1000u : 10000u) << s.stage(i).name;
+  }
+}
