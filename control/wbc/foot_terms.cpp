@@ -31,8 +31,8 @@ Vec3 FootTerms::legBiasAcceleration(const kin::LegParams& p, const Vec3& q, cons
   return a;
 }
 
-void FootTerms::compute(const dyn::RobotState& s, const Mat3& R, dyn::Mat3V J[kNumLegs],
-                        Vec3 Jdot_v[kNumLegs]) const {
+void FootTerms::compute(const dyn::RobotState& s, const Mat3& R, dyn::Mat3V J[kNumLegs], Vec3 Jdot_v[kNumLegs],
+                        Vec3 p_body[kNumLegs]) const {
   const Vec3& w = s.omega_body;
   for (int i = 0; i < kNumLegs; ++i) {
     const Vec3 q = s.q.segment<3>(3 * i), qd = s.qd.segment<3>(3 * i);
@@ -40,6 +40,7 @@ void FootTerms::compute(const dyn::RobotState& s, const Mat3& R, dyn::Mat3V J[kN
     Mat3 J_leg;
     kin::footPositionAndJacobian(leg_[i], q, p_leg, J_leg);
     const Vec3 p = p_leg + leg_[i].abad_location;
+    p_body[i] = p;
     J[i].setZero();
     J[i].leftCols<3>() = -R * skew(p);
     J[i].middleCols<3>(3) = R;

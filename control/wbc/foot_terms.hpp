@@ -23,7 +23,9 @@ class FootTerms {
  public:
   FootTerms();
   // R = world <- body of s (already normalised).
-  void compute(const dyn::RobotState& s, const Mat3& R, dyn::Mat3V J[kNumLegs], Vec3 Jdot_v[kNumLegs]) const;
+  // p_body: the feet in the body frame.
+  void compute(const dyn::RobotState& s, const Mat3& R, dyn::Mat3V J[kNumLegs], Vec3 Jdot_v[kNumLegs],
+               Vec3 p_body[kNumLegs]) const;
 
   // a_leg of one leg: d^2/dt^2 of the foot in the body frame at qdd = 0.
   static Vec3 legBiasAcceleration(const kin::LegParams& p, const Vec3& q, const Vec3& qd);

@@ -78,8 +78,8 @@ WbcStatus LandingWbc::compute(const WbcInput& in, WbcOutput& out) {
   // 1. Task accelerations.
   dyn::VecV& vdot_cmd = out.vdot_cmd;
   vdot_cmd.head<6>() = baseTaskAcceleration(s, R, in.ref.p, in.ref.v, in.ref.yaw, baseTaskGains(p));
-  Vec3 Jdot_v[kNumLegs];
-  feet_.compute(s, R, J_, Jdot_v);
+  Vec3 Jdot_v[kNumLegs], p_body[kNumLegs];
+  feet_.compute(s, R, J_, Jdot_v, p_body);
   for (int i = 0; i < kNumLegs; ++i) {
     Vec3 qdd = Vec3::Zero();
     if (in.contact[i]) {
@@ -138,6 +138,21 @@ WbcStatus LandingWbc::compute(const WbcInput& in, WbcOutput& out) {
   if (ok) tau.noalias() += H_.bottomRows<12>() * out.vdot;
   for (int i = 0; i < kNumLegs; ++i) tau.noalias() -= J_[i].rightCols<12>().transpose() * f.segment<3>(3 * i);
 
+  // PD references: a stance leg's q_ref is the IK of its foot (where it is
+  // in the world) seen from the body at the reference pose, so the PD and
+  // the base task agree at the goal; a leg in the air keeps the posture.
+  Vec12 q_ref = in.ref.q_posture;
+  if (p.stance_ik_reference) {
+    const Mat3 R_ref_T = Eigen::AngleAxisd(in.ref.yaw, Vec3::UnitZ()).toRotationMatrix().transpose();
+    for (int i = 0; i < kNumLegs; ++i) {
+      if (!in.contact[i]) continue;
+      const Vec3 foot_world = s.position + R * p_body[i];
+      Vec3 q_leg;
+      kin::inverseKinematics(i, R_ref_T * (foot_world - in.ref.p), q_leg);  // always finite
+      q_ref.segment<3>(3 * i) = q_leg;
+    }
+  }
+
   out.f_world = f;
   out.tau_unclamped = tau;
   out.torque_saturated = false;
@@ -148,7 +163,7 @@ WbcStatus LandingWbc::compute(const WbcInput& in, WbcOutput& out) {
     out.tau_ff(j) = t;
     JointCommand& c = out.cmd.joint[j];
     const int leg = j / kJointsPerLeg, k = j % kJointsPerLeg;
-    c.q_ref = in.ref.q_posture(j);
+    c.q_ref = q_ref(j);
     c.qd_ref = 0.0;
     c.kp = in.contact[leg] ? p.kp_stance[k] : p.kp_swing[k];
     c.kd = in.contact[leg] ? p.kd_stance[k] : p.kd_swing[k];

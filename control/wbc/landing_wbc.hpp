@@ -13,7 +13,8 @@
 //     the 6 equalities, so the QP is 12 x 20, or 12 x 32 with the joint
 //     torque limits as rows (kWbc.torque_limits_in_qp; see README.md);
 //  3. tau_ff = H_j vdot + c_j - J_j^T f, clamped to the torque limits, sent
-//     with a joint PD to ref.q_posture.
+//     with a joint PD: legs in the air to ref.q_posture, stance legs to the
+//     IK of their feet seen from the reference body pose (kWbc.stance_ik_reference).
 // Never allocates; never returns a NaN command.
 #pragma once
 
@@ -32,7 +33,8 @@ struct WbcReference {
   Vec3 p = Vec3::Zero();           // body origin position to hold (world)
   Vec3 v = Vec3::Zero();           // body origin velocity reference (world)
   double yaw = 0.0;                // yaw to hold; roll and pitch references are 0
-  Vec12 q_posture = Vec12::Zero(); // joint posture for the PD
+  Vec12 q_posture = Vec12::Zero(); // joint posture for the PD of legs in the air (all legs
+                                   // when kWbc.stance_ik_reference is false)
 };
 
 struct WbcInput {

@@ -55,6 +55,12 @@ struct WbcParams {
   bool torque_limits_in_qp;
   // The torque rows use tau_max (1 - torque_margin) so rounding never trips the clamp.
   double torque_margin;
+  // true: a stance leg's PD reference is the IK of its foot seen from the
+  // body at the reference pose (p_ref, Rz(yaw_ref)), so the PD agrees with the
+  // base task at the goal; legs in the air use ref.q_posture. false:
+  // ref.q_posture for every leg (the PD then fights the task wherever the
+  // feet did not land at the posture's footprint).
+  bool stance_ik_reference;
 };
 
 inline constexpr WbcParams kWbc{
@@ -79,6 +85,7 @@ inline constexpr WbcParams kWbc{
     500.0,
     true,
     1e-6,
+    true,
 };
 
 }  // namespace omnileap::config

@@ -77,7 +77,9 @@ TEST(WbcStanding, TorquesAreTheStaticGravityTorques) {
 }
 
 TEST(WbcStanding, CommandUsesThePostureAndStanceGains) {
-  LandingWbc wbc;
+  config::WbcParams p = config::kWbc;
+  p.stance_ik_reference = false;
+  LandingWbc wbc(p);
   WbcInput in = standingInput();
   in.ref.q_posture(4) = -0.7;
   WbcOutput out;
@@ -88,6 +90,34 @@ TEST(WbcStanding, CommandUsesThePostureAndStanceGains) {
     EXPECT_EQ(out.cmd.joint[j].kp, config::kWbc.kp_stance[j % 3]);
     EXPECT_EQ(out.cmd.joint[j].kd, config::kWbc.kd_stance[j % 3]);
     EXPECT_EQ(out.cmd.joint[j].tau_ff, out.tau_ff(j));
+  }
+}
+
+// Stance legs' PD reference: the IK of the feet from the reference pose.
+// At the reference it is the state's own q (whatever q_posture says); with
+// the body 2 cm below and yawed 0.1 rad from the reference, it is the joint
+// angles that put the body at the reference over the same feet (checked by
+// forward kinematics); the leg in the air keeps the posture.
+TEST(WbcStanding, StancePdReferenceIsTheIkAtTheReferencePose) {
+  LandingWbc wbc;
+  WbcInput in = standingInput();
+  in.ref.q_posture(4) = -0.7;
+  in.contact[2] = false;
+  WbcOutput out;
+  ASSERT_EQ(wbc.compute(in, out), WbcStatus::kOk);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double expect = (j / 3 == 2) ? in.ref.q_posture(j) : in.state.q(j);
+    EXPECT_NEAR(out.cmd.joint[j].q_ref, expect, 1e-9) << "joint " << j;
+  }
+  in.ref.p = in.state.position + Vec3(0.0, 0.0, 0.02);
+  in.ref.yaw = 0.1;
+  ASSERT_EQ(wbc.compute(in, out), WbcStatus::kOk);
+  const Mat3 R_ref = Eigen::AngleAxisd(0.1, Vec3::UnitZ()).toRotationMatrix();
+  for (int i = 0; i < kNumLegs; ++i) {
+    if (!in.contact[i]) continue;
+    const Vec3 foot_world = wbc.model().footPositionWorld(in.state, i);
+    const Vec3 q_ref(out.cmd.joint[3 * i].q_ref, out.cmd.joint[3 * i + 1].q_ref, out.cmd.joint[3 * i + 2].q_ref);
+    EXPECT_LT((in.ref.p + R_ref * kin::footInBody(i, q_ref) - foot_world).norm(), 1e-9) << "leg " << i;
   }
 }
 

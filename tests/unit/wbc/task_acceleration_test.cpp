@@ -104,14 +104,15 @@ TEST(FootTerms, AgreeWithTheRigidBodyModel) {
     }
     const Mat3 R = s.orientation.toRotationMatrix();
     dyn::Mat3V J[kNumLegs];
-    Vec3 a[kNumLegs];
-    ft.compute(s, R, J, a);
+    Vec3 a[kNumLegs], p[kNumLegs];
+    ft.compute(s, R, J, a, p);
     for (int i = 0; i < kNumLegs; ++i) {
       dyn::Mat3V Jm;
       m.footJacobian(s, i, Jm);
       EXPECT_LT((J[i] - Jm).cwiseAbs().maxCoeff(), 1e-12) << "case " << n << " leg " << i;
       const Vec3 am = m.footBiasAcceleration(s, i);
       EXPECT_LT((a[i] - am).norm(), 1e-11 * std::max(1.0, am.norm())) << "case " << n << " leg " << i;
+      EXPECT_LT((s.position + R * p[i] - m.footPositionWorld(s, i)).norm(), 1e-12) << "case " << n << " leg " << i;
     }
   }
 }
