@@ -200,6 +200,27 @@ TEST(RobotIo, SendPutsEachJointOnItsBusWithItsMotorId) {
   }
 }
 
+TEST(RobotIo, SendGoesRoundRobinOverTheBuses) {
+  // All four motor-bus slots on one link, so the receiving end sees the
+  // global send order: joint k of every leg's bus, k = abad, hip, knee.
+  can::InProcLink link("one");
+  can::CanBus* buses[fw::kIoBuses] = {&link.a(), &link.a(), &link.a(), &link.a(), nullptr};
+  fw::RobotIo io(buses);
+  ActuatorCommand c;
+  for (int j = 0; j < kNumJoints; ++j) c.joint[j].tau_ff = double(j);  // tau_ff tells the joints apart
+  const fw::TxReport t = io.send(c);
+  EXPECT_EQ(t.sent, 12);
+  const int expected[kNumJoints] = {0, 3, 6, 9, 1, 4, 7, 10, 2, 5, 8, 11};
+  for (int i = 0; i < kNumJoints; ++i) {
+    can::CanFrame f;
+    ASSERT_TRUE(link.b().receive(f));
+    JointCommand got;
+    ASSERT_TRUE(actuator::decodeCommand(f, P, got));
+    EXPECT_NEAR(got.tau_ff, double(expected[i]), kTauStep) << "frame " << i;
+    EXPECT_EQ(f.id, config::kCanMap.joint[expected[i]].motor_id);
+  }
+}
+
 TEST(RobotIo, BusOffLatchesUntilRestart) {
   rig::Rig r;
   r.emu().setBusOff(1);
