@@ -297,3 +297,26 @@ TEST(Dynamics, StandingPostureTorquesBalanceGravity) {
     EXPECT_LT(std::abs(tau[3 * leg + 2]), 0.25 * W * 0.2);
   }
 }
+
+TEST(Dynamics, NoEigenHeapInAnyEntryPoint) {
+  // With EIGEN_RUNTIME_NO_MALLOC, Eigen asserts on any allocation while
+  // malloc is disallowed (check build: asserts are live).
+  const dyn::RobotModel m;
+  std::mt19937 rng(40);
+  dyn::RobotState s = randomState(rng);
+  dyn::MatV H;
+  dyn::VecV c, vdot;
+  dyn::Mat3V J;
+  const Vec3 f[4] = {Vec3(0, 0, 10), Vec3(0, 0, 10), Vec3(0, 0, 10), Vec3(0, 0, 10)};
+  Eigen::internal::set_is_malloc_allowed(false);
+  m.massMatrix(s, H);
+  m.biasForces(s, c);
+  m.inverseDynamics(s, c, vdot);
+  m.footJacobian(s, 0, J);
+  const Vec3 b = m.footBiasAcceleration(s, 1) + m.footVelocityWorld(s, 2) + m.comWorld(s);
+  const double e = m.kineticEnergy(s) + m.potentialEnergy(s) + m.spatialMomentumWorld(s).norm();
+  hil::forwardDynamics(m, s, Vec12::Ones(), f, vdot);
+  hil::integrate(s, vdot, 1e-3);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_TRUE(b.allFinite() && std::isfinite(e) && vdot.allFinite() && H.allFinite());
+}
