@@ -54,9 +54,13 @@ void StartupSequence::enter(StartupState s, int64_t tick) {
 void StartupSequence::fail(StartupFault f, int joint, int64_t tick, const char* what) {
   fault_ = f;
   fault_joint_ = joint;
-  const config::JointCanMap& jm = config::kCanMap.joint[joint];
-  std::snprintf(fault_text_, sizeof(fault_text_), "%s (bus %d, motor id %u): %s", actuator::jointName(joint), jm.bus,
-                jm.motor_id, what);
+  if (joint < 0 || joint >= kNumJoints) {
+    std::snprintf(fault_text_, sizeof(fault_text_), "IMU (bus %d): %s", config::kImuCan.bus, what);
+  } else {
+    const config::JointCanMap& jm = config::kCanMap.joint[joint];
+    std::snprintf(fault_text_, sizeof(fault_text_), "%s (bus %d, motor id %u): %s", actuator::jointName(joint),
+                  jm.bus, jm.motor_id, what);
+  }
   enter(StartupState::kFault, tick);
 }
 
@@ -150,6 +154,12 @@ const StartupOutput& StartupSequence::tick(const IoHealth& h, const SensorData& 
             fail(StartupFault::kPostureOutOfRange, j, t, what);
             break;
           }
+        }
+        if (state_ == StartupState::kHold &&
+            (h.last_imu_tick < 0 || t - h.last_imu_tick > p_.lost_timeout_ticks)) {
+          char what[80];
+          std::snprintf(what, sizeof(what), "no IMU sample within %d ticks before the stand-up", p_.lost_timeout_ticks);
+          fail(StartupFault::kNoImu, -1, t, what);
         }
         if (state_ == StartupState::kHold) {
           enter(StartupState::kStandUp, t);

@@ -9,7 +9,9 @@
 //                    reply within reply_timeout_ticks of its frame.
 //   kHold            zero torque (kp = kd = tau = 0) for hold_ticks while
 //                    the joint angles are read; the last reading is the
-//                    initial posture (must lie inside the joint limits).
+//                    initial posture (must lie inside the joint limits),
+//                    and an IMU sample no older than lost_timeout_ticks
+//                    must have arrived.
 //   kStandUp         joint PD (standup_kp, standup_kd) towards a minimum-
 //                    jerk interpolation from the initial posture to
 //                    config::kStandJoint over standup_ticks.
@@ -46,6 +48,7 @@ enum class StartupFault : uint8_t {
   kNoReply,             // a motor did not answer (its enter frame, or later)
   kPostureOutOfRange,   // an initial joint angle outside the configured limits
   kNotSettled,          // not at the standing posture / still moving after the settle time
+  kNoImu,               // no fresh IMU sample at the end of the hold (the controller needs it)
 };
 
 struct StartupOutput {
@@ -76,7 +79,7 @@ class StartupSequence {
 
  private:
   void enter(StartupState s, int64_t tick);
-  void fail(StartupFault f, int joint, int64_t tick, const char* what);
+  void fail(StartupFault f, int joint, int64_t tick, const char* what);  // joint -1: not a motor
   bool checkReplies(const IoHealth& h);
   void zeroCommand();
   void pdCommand(const Vec12& q_ref, const Vec12& qd_ref);

@@ -34,7 +34,7 @@ struct Tapped {
 class Rig {
  public:
   // standing: resetStanding(); otherwise the caller resets sim().
-  explicit Rig(bool standing = true) {
+  explicit Rig(bool standing = true, const hil::EmulatorConfig& ecfg = hil::EmulatorConfig{}) {
     sim_ = std::make_unique<hil::RobotSimulator>();
     if (standing) sim_->resetStanding();
     can::CanBus* fw_ends[fw::kIoBuses];
@@ -44,7 +44,7 @@ class Rig {
       model_ends[b] = &model_[b].b();
     }
     io_ = std::make_unique<fw::RobotIo>(fw_ends);
-    emu_ = std::make_unique<hil::ActuatorEmulator>(*sim_, model_ends);
+    emu_ = std::make_unique<hil::ActuatorEmulator>(*sim_, model_ends, ecfg);
   }
 
   fw::RxReport receive() { return io_->receive(tick_, double(tick_) * 1e-3); }

@@ -53,6 +53,21 @@ TEST(RobotIo, RoundTripReproducesTheModelsJointStateWithinOneStep) {
   EXPECT_GT(r.sim().sensors().joints.q[1], -0.6);
 }
 
+TEST(RobotIo, SevenByteRepliesOfTheNewerFirmwareDecodeAlike) {
+  hil::EmulatorConfig ecfg;
+  ecfg.reply_with_vbus = true;
+  rig::Rig r(true, ecfg);
+  r.enterAll();
+  const SensorData model = r.sim().sensors();
+  const fw::RxReport rx = r.receive();
+  EXPECT_EQ(rx.replies, 12);
+  EXPECT_EQ(rx.malformed, 0);
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_LE(std::fabs(r.io().sensors().joints.q[j] - model.joints.q[j]), kPosStep);
+  int seven = 0;
+  for (const rig::Tapped& t : r.toFirmware()) seven += (t.bus < config::kNumCanBuses && t.frame.dlc == 7) ? 1 : 0;
+  EXPECT_EQ(seven, 12);
+}
+
 TEST(RobotIo, MalformedFramesAreCountedAndDroppedNeverTrusted) {
   rig::Rig r;
   r.enterAll();

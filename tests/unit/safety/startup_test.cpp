@@ -44,6 +44,7 @@ TEST(StartupSequence, ExactTimelineOnAnIdealRobot) {
   double max_ref_step = 0.0;
   for (int64_t t = t0; t < t0 + 3000 && !seq.done(); ++t) {
     h.tick = t;
+    h.last_imu_tick = t;
     for (int j = 0; j < kNumJoints; ++j)
       if (entered[j]) h.last_reply_tick[j] = t;  // replied to last tick's frames
     const fw::StartupOutput& o = seq.tick(h, s);
@@ -103,6 +104,7 @@ TEST(StartupSequence, InitialPostureOutsideTheLimitsIsAFaultNamingTheJoint) {
   s.joints.q[5] = 3.2;  // FL_knee beyond q_max 2.8
   for (int64_t t = 0; t < 400 && !seq.failed(); ++t) {
     h.tick = t;
+    h.last_imu_tick = t;
     for (int64_t& r : h.last_reply_tick) r = t;
     seq.tick(h, s);
   }
@@ -192,6 +194,19 @@ TEST(StartupSequence, MissingMotorGivesAFaultNamingIt) {
   for (int k = 0; k < 5; ++k) R.tick();
   EXPECT_EQ(rig::expectDampedFrom(R.r, t_fault), 5 * 12);
   rig::expectAllFramesWithinLimits(R.r);
+}
+
+TEST(StartupSequence, NoImuBeforeTheStandUpIsAFault) {
+  StartupRig R;
+  R.r.emu().setImuFault(hil::ImuFault::kStopped);
+  int n = 0;
+  while (!R.seq.failed() && !R.seq.done() && n++ < 1000) R.tick();
+  ASSERT_TRUE(R.seq.failed());
+  EXPECT_EQ(R.seq.fault(), fw::StartupFault::kNoImu);
+  EXPECT_EQ(R.seq.faultJoint(), -1);
+  // At the end of the hold: t0 + 2 spacing + 1 + hold.
+  EXPECT_EQ(R.seq.stateSinceTick(), 2 * SP.enter_spacing_ticks + 1 + SP.hold_ticks);
+  EXPECT_NE(std::strstr(R.seq.faultText(), "IMU (bus 4)"), nullptr) << R.seq.faultText();
 }
 
 TEST(StartupSequence, MotorLostDuringTheStandUpIsNamed) {
