@@ -114,17 +114,19 @@ TEST(WbcClosedLoop, LandsAndStandsLevel) {
   EXPECT_EQ(fallback, 0);
   const Mat3 R = s.orientation.toRotationMatrix();
   const Vec3 z_body = R.col(2);
-  // Level: body z within 0.02 rad of the vertical.
-  EXPECT_LT(std::acos(std::min(1.0, z_body.z())), 0.02);
-  // Height: the posture's height above the ground, less the penalty ground's
-  // static sinking (weight / 4 k = 4.4 mm) and the PD/WBC compliance.
-  EXPECT_NEAR(s.position.z(), stand_h, 0.015);
+  // Level: body z within 0.005 rad of the vertical. (With the PD pulling the
+  // stance legs to the fixed posture instead of the IK reference the robot
+  // stays rolled by 0.021 rad: the PD fights the base task.)
+  EXPECT_LT(std::acos(std::min(1.0, z_body.z())), 0.005);
+  // Height: the posture's height above the ground, within the penalty
+  // ground's static sinking (weight / 4 k = 4.4 mm).
+  EXPECT_NEAR(s.position.z(), stand_h, 0.005);
   // Still.
   EXPECT_LT((R * s.v_body).norm(), 0.05);
   EXPECT_LT(s.omega_body.norm(), 0.1);
   EXPECT_LT(s.qd.cwiseAbs().maxCoeff(), 0.2);
   // Near the touchdown point (x, y held by the WBC).
-  EXPECT_LT((s.position - touchdown_p).head<2>().norm(), 0.05);
+  EXPECT_LT((s.position - touchdown_p).head<2>().norm(), 0.01);
 }
 
 }  // namespace
