@@ -54,6 +54,9 @@ void FirmwareApp::restart() {
   mode_ = AppMode::kStartup;
   startup_sent_tick_ = -1;
   stand_since_ = -1.0;
+  // Replies decoded so far describe the robot before the restart: hand over
+  // only on replies and an IMU sample received after this tick.
+  handover_after_tick_ = tick_;
   ++restarts_;
 }
 
@@ -73,8 +76,8 @@ void FirmwareApp::canRx(void* self) {
 
 void FirmwareApp::startupRx() {
   int missing = 0;
-  for (int j = 0; j < kNumJoints; ++j) missing += io_.lastReplyTick(j) < 0 ? 1 : 0;
-  const bool imu = io_.lastImuTick() >= 0;
+  for (int j = 0; j < kNumJoints; ++j) missing += io_.lastReplyTick(j) <= handover_after_tick_ ? 1 : 0;
+  const bool imu = io_.lastImuTick() > handover_after_tick_;
   if (missing == 0 && imu) {
     const SensorData& s = io_.sensors();
     ctrl_.reset(s);
@@ -83,7 +86,8 @@ void FirmwareApp::startupRx() {
     stand_since_ = -1.0;
     return;
   }
-  if (tick_ >= cfg_.startup_timeout_ticks) mode_ = AppMode::kFailed;
+  if (tick_ - (handover_after_tick_ < 0 ? 0 : handover_after_tick_) >= cfg_.startup_timeout_ticks)
+    mode_ = AppMode::kFailed;
 }
 
 void FirmwareApp::runProgram(double t) {
@@ -130,7 +134,8 @@ void FirmwareApp::canTx(void* self) {
   // also in REST mode, so one reply means it is there).
   if (a->startup_sent_tick_ >= 0 && a->tick_ - a->startup_sent_tick_ < a->cfg_.startup_retry_ticks) return;
   for (int j = 0; j < kNumJoints; ++j)
-    if (a->io_.lastReplyTick(j) < 0) a->io_.sendSpecial(j, actuator::SpecialCommand::kEnterMotorMode);
+    if (a->io_.lastReplyTick(j) <= a->handover_after_tick_)
+      a->io_.sendSpecial(j, actuator::SpecialCommand::kEnterMotorMode);
   a->startup_sent_tick_ = a->tick_;
 }
 

@@ -111,6 +111,7 @@ class FirmwareApp {
   const ActuatorCommand* out_ = nullptr;  // what can_tx sends this tick (null: nothing)
   int64_t overrun_safe_ = 0;
   int64_t startup_sent_tick_ = -1;
+  int64_t handover_after_tick_ = -1;  // start-up needs replies newer than this tick
   int next_ = 0;               // next program entry
   int issued_ = 0;
   int restarts_ = 0;

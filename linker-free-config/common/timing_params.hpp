@@ -35,19 +35,21 @@ struct TimingParams {
   int64_t stack_prefault_bytes; // stack touched at start-up so no page fault hits the loop
 };
 
-// Measured on the shared 2-core development machine (Xeon, loaded): control
-// median ~10-20 us with the WBC QP, max well under 200 us; CAN encode/decode
-// of 12 motors + IMU ~1-3 us. Budgets leave ~5x headroom over the medians and
-// the period keeps 50 % free.
+// Measured on the shared, loaded 2-core development VM (omnileap-fw --timing,
+// SCHED_FIFO 80): medians can_rx 0.4 us, control 1.4 us (5.9 us on the WBC
+// ticks), safety 0.15 us, can_tx 0.45 us, log 0.04 us; the maxima are set by
+// preemption of the VM (100-350 us spikes). Budgets are worst-case
+// allowances: roughly the measured max on that machine, summing to 700 us
+// with 300 us of the tick kept free for the model/OS/logger wake-ups.
 inline constexpr TimingParams kTiming{
     1000000,  // period 1 ms
-    500000,   // margin: half the tick
-    50000,    // can_rx
-    350000,   // control
-    20000,    // safety
-    50000,    // can_tx
-    20000,    // log
-    10000,    // monitor
+    300000,   // margin
+    100000,   // can_rx
+    400000,   // control
+    50000,    // safety
+    100000,   // can_tx
+    30000,    // log
+    20000,    // monitor
     100,      // monitor at 10 Hz
     3,        // K
     80,       // SCHED_FIFO priority: above threaded IRQs (50), below watchdog/migration (99)

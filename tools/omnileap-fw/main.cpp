@@ -245,6 +245,8 @@ struct SimRig {
   }
 };
 
+std::string describeSafe(const fw::FirmwareApp& app);
+
 // After every tick: record the stage costs of this tick, then step the model.
 struct Recorder {
   fw::FirmwareApp* app = nullptr;
@@ -263,6 +265,7 @@ struct Recorder {
   long long done_ticks = 0;
   int program_size = 0;
   bool restart_on_safe = false;
+  std::vector<std::string> safe_log;  // causes of the safe states that led to a restart (first 20)
   SimRig* rig = nullptr;
 
   void reserve(size_t n) {
@@ -288,16 +291,18 @@ struct Recorder {
       const int64_t j = s.tickWork().last_jitter_ns;
       r->jitter.push_back(j < 0 ? -j : j);
     }
+    // --timing: a fall must not end the measurement of the jump phases:
+    // put the model back on its feet and hand over again (counted). Before the
+    // model step, so the replies the firmware reads next are of the new pose.
+    if (r->restart_on_safe && r->app->supervisor().safe() && r->rig) {
+      if (r->safe_log.size() < 20) r->safe_log.push_back(describeSafe(*r->app));
+      r->rig->sim.resetStanding();
+      r->app->restart();
+    }
     if (r->emu) {
       const int64_t t0 = r->clock->now_ns();
       r->emu->tick(1e-3);
       if (r->record) r->model.push_back(r->clock->now_ns() - t0);
-    }
-    // --timing: a fall must not end the measurement of the jump phases:
-    // put the model back on its feet and hand over again (counted).
-    if (r->restart_on_safe && r->app->supervisor().safe() && r->rig) {
-      r->rig->sim.resetStanding();
-      r->app->restart();
     }
     if (r->stop_after_done_ticks >= 0) {
       const bool done = r->app->jumpsIssued() >= r->program_size &&
@@ -347,10 +352,10 @@ int main(int argc, char** argv) {
     char err[200];
     if (!fw::parseJumpProgram(o.program_text.c_str(), program, err, sizeof err)) usageError(std::string("--program: ") + err);
   } else if (o.timing > 0) {
-    // Every phase and the 500 Hz WBC: forward and back, with and without yaw,
+    // Every phase and the 500 Hz WBC: forward and back, long and short,
     // repeated (the sagittal jumps land on the current model; see README).
     char err[200];
-    fw::parseJumpProgram("0:0.15,180:0.15,0:0.1:20,180:0.1:-20", program, err, sizeof err);
+    fw::parseJumpProgram("0:0.15,180:0.15,0:0.08,180:0.08", program, err, sizeof err);
   }
   program.repeat = o.repeat || o.timing > 0;
   program.dwell_s = o.timing > 0 && o.program_text.empty() ? 0.3 : o.dwell;
@@ -536,6 +541,7 @@ int main(int argc, char** argv) {
   r.jumps_issued = a.jumpsIssued();
   r.jumps_landed = st.jumps_landed;
   r.restarts = a.restarts();
+  r.safe_log = rec.safe_log;
   r.jumps_landed = rec.phase_entries[int(jump::Phase::kLanding)];
   for (int ph = 0; ph < 6; ++ph) {
     fwtool::PhaseReport pr;

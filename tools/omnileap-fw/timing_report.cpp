@@ -58,6 +58,7 @@ void printReport(const TimingReport& r) {
   std::printf("jumps issued %d, landings %d; restarts after a safe state %d; "
               "safe at the end: %s\n",
               r.jumps_issued, r.jumps_landed, r.restarts, r.safe ? r.safe_cause.c_str() : "no");
+  for (const std::string& c : r.safe_log) std::printf("  restart after: %s\n", c.c_str());
 }
 
 static void jsonSummaryFields(FILE* f, const Summary& s) {

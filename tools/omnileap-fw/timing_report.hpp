@@ -47,6 +47,7 @@ struct TimingReport {
   std::string safe_cause;
   std::vector<PhaseReport> control_phases;
   std::vector<std::string> warnings;
+  std::vector<std::string> safe_log;  // why each restart was needed
 };
 
 void printReport(const TimingReport& r);

@@ -77,6 +77,11 @@ struct Hook {
   int restarts = 0;
   static void after(void* p) {
     auto* h = static_cast<Hook*>(p);
+    if (h->app->supervisor().safe()) {  // a fall: stand the model up, hand over again
+      h->rig->sim.resetStanding();
+      h->app->restart();
+      ++h->restarts;
+    }
     h->rig->emu.tick(1e-3);
     h->seen[int(h->app->controller().status().phase)] = true;
     // Drain the log rings as the logger thread would (pop never allocates).
@@ -85,11 +90,6 @@ struct Hook {
     }
     fw::StateRow r;
     while (h->rig->rings.rows.pop(r)) {
-    }
-    if (h->app->supervisor().safe()) {  // a fall: stand the model up, hand over again
-      h->rig->sim.resetStanding();
-      h->app->restart();
-      ++h->restarts;
     }
   }
 };
