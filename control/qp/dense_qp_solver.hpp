@@ -58,8 +58,9 @@ class DenseQpSolver {
   static constexpr int kM = M > 0 ? M : 1;  // arrays of size zero are not C++
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
-  QpStatus checkInput(const QpProblem<N, M>& p);  // also fills l1_, absb_, row_state_
-  bool factor(const MatN& H);                     // L, then J = L^-T
+  QpStatus checkInput(const QpProblem<N, M>& p);  // also fills l1_, inv_l1_, row states
+  // L, then J = L^-T and the unconstrained optimum x = -H^-1 g.
+  bool factor(const MatN& H, const VecN& g, VecN& x);
   void addActive(int row, int8_t side, VecN& d, double d2sq, const VecN& z);
   void dropActive(int k);
   // One add attempt of row i on `side`: partial steps drop rows until the row
@@ -69,6 +70,10 @@ class DenseQpSolver {
   // Most violated inactive row (violation / |a_i|_1), or -1.
   int mostViolated(const QpProblem<N, M>& p, const VecN& x, int8_t& side);
   void finish(const QpProblem<N, M>& p, const VecN& x, QpStatus st, QpSolution<N, M>& s);
+  void setState(int i, int8_t st) {
+    row_state_[i] = st;
+    free_(i) = st == 0 ? 1.0 : 0.0;
+  }
 
   MatN L_, J_, R_;
   // Active set, in order of R's columns.
@@ -77,9 +82,10 @@ class DenseQpSolver {
   int8_t act_side_[N];  // +1 lower bound, -1 upper bound, 0 equality
   double u_[N + 1];
   // Rows: state (0 free, +1 active at lb, -1 active at ub, 2 equality active,
-  // 3 redundant equality, 4 skipped until x moves), |a_i|_1, max finite |bound|.
+  // 3 redundant equality, 4 skipped until x moves) and |a_i|_1.
   int8_t row_state_[kM];
-  VecM l1_, absb_, ax_;
+  VecM l1_, inv_l1_, ax_, score_;
+  VecM free_;  // 1 for rows in state 0, else 0 (masks the scores)
   int iter_ = 0;
   int max_iter_ = 3 * (N + M);
 };
@@ -100,54 +106,61 @@ inline double maxAbs(const V& v) {
 
 template <int N, int M>
 QpStatus DenseQpSolver<N, M>::checkInput(const QpProblem<N, M>& p) {
-  // NaN or Inf anywhere makes 0 * value NaN: accumulate column-wise (vector
-  // operations, no reduction) and test the few sums at the end.
+  // NaN or Inf anywhere makes 0 * value NaN (and |A| row sums non-finite):
+  // accumulate column-wise (vector operations, no reduction), test the sums.
   VecN acc_n = 0.0 * p.g;
   for (int j = 0; j < N; ++j) acc_n += 0.0 * p.H.col(j);
-  VecM acc_m = VecM::Zero();
   l1_.setZero();
-  for (int j = 0; j < N; ++j) {
-    acc_m += 0.0 * p.A.col(j);
-    l1_ += p.A.col(j).cwiseAbs();
-  }
+  for (int j = 0; j < N; ++j) l1_ += p.A.col(j).cwiseAbs();
   bool finite = true;
   for (int j = 0; j < N; ++j) finite = finite && acc_n(j) == 0.0;
-  for (int i = 0; i < M; ++i) finite = finite && acc_m(i) == 0.0;
+  for (int i = 0; i < M; ++i) finite = finite && l1_(i) < kInf;  // false for NaN too
   if (!finite) return QpStatus::kBadInput;
-  bool impossible = false;
+  bool ordered = true, impossible = false;
   for (int i = 0; i < M; ++i) {
     const double lo = p.lb(i), hi = p.ub(i);
-    if (!(lo <= hi)) return QpStatus::kBadInput;  // NaN or lb > ub
+    ordered = ordered && lo <= hi;  // false for NaN or lb > ub
     impossible = impossible || lo == kInf || hi == -kInf;
-    const double alo = lo > -kInf ? std::fabs(lo) : 0.0, ahi = hi < kInf ? std::fabs(hi) : 0.0;
-    absb_(i) = alo > ahi ? alo : ahi;
     row_state_[i] = 0;
   }
+  if (!ordered) return QpStatus::kBadInput;
+  for (int i = 0; i < M; ++i) inv_l1_(i) = l1_(i) > 0.0 ? 1.0 / l1_(i) : 1.0;
+  free_.setOnes();
   return impossible ? QpStatus::kInfeasible : QpStatus::kOptimal;
 }
 
 template <int N, int M>
-bool DenseQpSolver<N, M>::factor(const MatN& H) {
+bool DenseQpSolver<N, M>::factor(const MatN& H, const VecN& g, VecN& x) {
   double max_diag = 0;
   for (int j = 0; j < N; ++j) max_diag = H(j, j) > max_diag ? H(j, j) : max_diag;
   const double tol = kPdTol * max_diag;
-  // Left-looking Cholesky on whole columns: entries above the diagonal of L_
-  // become garbage and are never read; entries i >= j are exact.
-  L_ = H;
+  // Left-looking Cholesky on whole columns, accumulated in a local column:
+  // entries above the diagonal of L_ are garbage and never read; entries
+  // i >= j are exact.
   double inv_diag[N];
   for (int j = 0; j < N; ++j) {
-    for (int k = 0; k < j; ++k) L_.col(j) -= L_(j, k) * L_.col(k);
-    const double d = L_(j, j);
+    VecN c = H.col(j);
+    for (int k = 0; k < j; ++k) c -= L_(j, k) * L_.col(k);
+    const double d = c(j);
     if (!(d > tol)) return false;
     inv_diag[j] = 1.0 / std::sqrt(d);
-    L_.col(j) *= inv_diag[j];
+    L_.col(j) = c * inv_diag[j];
   }
-  // J = L^-T: column i of J is row i of L^-1, from L X = I row by row.
-  J_.setZero();
+  // J = L^-T: column i of J is row i of L^-1, from L X = I row by row; the
+  // same recurrence gives y = L^-1 g = J'g, and x = -J y = -H^-1 g.
+  double y[N];
+  x.setZero();
   for (int i = 0; i < N; ++i) {
-    J_(i, i) = 1.0;
-    for (int k = 0; k < i; ++k) J_.col(i) -= L_(i, k) * J_.col(k);
-    J_.col(i) *= inv_diag[i];
+    VecN c = VecN::Unit(i);
+    double yi = g(i);
+    for (int k = 0; k < i; ++k) {
+      const double lik = L_(i, k);
+      c -= lik * J_.col(k);
+      yi -= lik * y[k];
+    }
+    J_.col(i) = c * inv_diag[i];
+    y[i] = yi * inv_diag[i];
+    x -= y[i] * J_.col(i);
   }
   return true;
 }
@@ -171,7 +184,7 @@ void DenseQpSolver<N, M>::addActive(int row, int8_t side, VecN& d, double d2sq, 
 
 template <int N, int M>
 void DenseQpSolver<N, M>::dropActive(int l) {
-  row_state_[act_row_[l]] = 0;
+  setState(act_row_[l], 0);
   for (int k = l; k < q_ - 1; ++k) {
     act_row_[k] = act_row_[k + 1];
     act_side_[k] = act_side_[k + 1];
@@ -244,13 +257,13 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
       // multipliers or declaring the problem infeasible. Only before any
       // partial step: later, the row carries a multiplier.
       const double tol = kSkipTol * (l1_(i) * detail::maxAbs(x) + std::fabs(b));
-      if (-slack <= tol) { row_state_[i] = 4; return 3; }
+      if (-slack <= tol) { setState(i, 4); return 3; }
     }
     first = false;
     if (equality && dependent) {
       // A row in the span of the active equalities: redundant or contradictory.
       const double tol = kFeasTol * (l1_(i) * detail::maxAbs(x) + std::fabs(b));
-      if (std::fabs(slack) <= tol) { row_state_[i] = 3; return 0; }
+      if (std::fabs(slack) <= tol) { setState(i, 3); return 0; }
       return 1;
     }
     // Dual direction r = R^-1 d1 (back substitution).
@@ -279,7 +292,7 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
     if (t2 <= t1) {
       u_[q_] = u_new;
       addActive(i, side, d, d2sq, z);
-      row_state_[i] = equality ? int8_t(2) : side;
+      setState(i, equality ? int8_t(2) : side);
       return 0;
     }
     dropActive(l);
@@ -288,24 +301,31 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
 
 template <int N, int M>
 int DenseQpSolver<N, M>::mostViolated(const QpProblem<N, M>& p, const VecN& x, int8_t& side) {
+  // Whole-vector arithmetic (vectorised, no branches): a row's score is its
+  // violation beyond the tolerance kFeasTol (|a|_1 |x|_inf + |b|), divided
+  // by |a|_1 so that scaled copies of a row rank alike; 0 when satisfied or
+  // not free. Infinite bounds give -inf - inf = -inf, never NaN.
   ax_.setZero();
   for (int j = 0; j < N; ++j) ax_ += x(j) * p.A.col(j);
-  const double xinf = detail::maxAbs(x);
+  // (A plain loop: GCC vectorises it; Eigen's max() trips a GCC 12 AVX-512
+  // false warning.)
+  const double fx = kFeasTol * detail::maxAbs(x);
+  for (int i = 0; i < M; ++i) {
+    const double t = fx * l1_(i);
+    const double lo = p.lb(i) - ax_(i) - t - kFeasTol * std::fabs(p.lb(i));
+    const double hi = ax_(i) - p.ub(i) - t - kFeasTol * std::fabs(p.ub(i));
+    const double v = lo > hi ? lo : hi;
+    score_(i) = (v > 0.0 ? v : 0.0) * inv_l1_(i) * free_(i);
+  }
   int best = -1;
   double best_v = 0;
   for (int i = 0; i < M; ++i) {
-    if (row_state_[i] != 0) continue;
-    const double lo = p.lb(i) - ax_(i), hi = ax_(i) - p.ub(i);
-    const double v = lo > hi ? lo : hi;
-    if (!(v > kFeasTol * (l1_(i) * xinf + absb_(i)))) continue;
-    // Scale by the row's size so that scaled copies of a row rank alike.
-    const double sc = v / l1_(i);
-    if (sc > best_v) {
-      best_v = sc;
+    if (score_(i) > best_v) {
+      best_v = score_(i);
       best = i;
-      side = lo > hi ? int8_t(1) : int8_t(-1);
     }
   }
+  if (best >= 0) side = ax_(best) < p.lb(best) ? int8_t(1) : int8_t(-1);
   return best;
 }
 
@@ -340,16 +360,10 @@ QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& 
   q_ = 0;
   VecN x = VecN::Zero();
   QpStatus st = checkInput(p);
-  if (st == QpStatus::kOptimal && !factor(p.H)) st = QpStatus::kBadInput;
+  if (st == QpStatus::kOptimal && !factor(p.H, p.g, x)) st = QpStatus::kBadInput;
   if (st != QpStatus::kOptimal) {
     finish(p, x, st, s);
     return s.status;
-  }
-  // Unconstrained optimum x = -J J'g (J is still upper triangular here).
-  for (int j = 0; j < N; ++j) {
-    double v = 0;
-    for (int k = 0; k <= j; ++k) v += J_(k, j) * p.g(k);
-    x -= v * J_.col(j);
   }
   // Equalities first: they are never removed.
   for (int i = 0; i < M; ++i) {
@@ -368,7 +382,7 @@ QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& 
     if (rc == 3) continue;
     if (rc == 0) {
       for (int i = 0; i < M; ++i)
-        if (row_state_[i] == 4) row_state_[i] = 0;
+        if (row_state_[i] == 4) setState(i, 0);
     } else {
       finish(p, x, rc == 1 ? QpStatus::kInfeasible : QpStatus::kIterationLimit, s);
       return s.status;
