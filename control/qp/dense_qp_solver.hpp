@@ -72,7 +72,7 @@ class DenseQpSolver {
   void finish(const QpProblem<N, M>& p, const VecN& x, QpStatus st, QpSolution<N, M>& s);
   void setState(int i, int8_t st) {
     row_state_[i] = st;
-    free_(i) = st == 0 ? 1.0 : 0.0;
+    weight_(i) = st == 0 ? inv_l1_(i) : 0.0;
   }
 
   MatN L_, J_, R_;
@@ -85,7 +85,8 @@ class DenseQpSolver {
   // 3 redundant equality, 4 skipped until x moves) and |a_i|_1.
   int8_t row_state_[kM];
   VecM l1_, inv_l1_, ax_, score_;
-  VecM free_;  // 1 for rows in state 0, else 0 (masks the scores)
+  VecM lb_eff_, ub_eff_;
+  VecM weight_;  // 1/|a_i|_1 for rows in state 0, else 0 (masks the scores)
   int iter_ = 0;
   int max_iter_ = 3 * (N + M);
 };
@@ -124,8 +125,14 @@ QpStatus DenseQpSolver<N, M>::checkInput(const QpProblem<N, M>& p) {
     row_state_[i] = 0;
   }
   if (!ordered) return QpStatus::kBadInput;
-  for (int i = 0; i < M; ++i) inv_l1_(i) = l1_(i) > 0.0 ? 1.0 / l1_(i) : 1.0;
-  free_.setOnes();
+  for (int i = 0; i < M; ++i) {
+    inv_l1_(i) = l1_(i) > 0.0 ? 1.0 / l1_(i) : 1.0;
+    // Bounds moved out by the bound part of the feasibility tolerance.
+    const double lo = p.lb(i) - kFeasTol * std::fabs(p.lb(i)), hi = p.ub(i) + kFeasTol * std::fabs(p.ub(i));
+    lb_eff_(i) = lo > -1e300 ? lo : -1e300;
+    ub_eff_(i) = hi < 1e300 ? hi : 1e300;
+  }
+  weight_ = inv_l1_;
   return impossible ? QpStatus::kInfeasible : QpStatus::kOptimal;
 }
 
@@ -307,16 +314,13 @@ int DenseQpSolver<N, M>::mostViolated(const QpProblem<N, M>& p, const VecN& x, i
   // not free. Infinite bounds give -inf - inf = -inf, never NaN.
   ax_.setZero();
   for (int j = 0; j < N; ++j) ax_ += x(j) * p.A.col(j);
-  // (A plain loop: GCC vectorises it; Eigen's max() trips a GCC 12 AVX-512
-  // false warning.)
-  const double fx = kFeasTol * detail::maxAbs(x);
-  for (int i = 0; i < M; ++i) {
-    const double t = fx * l1_(i);
-    const double lo = p.lb(i) - ax_(i) - t - kFeasTol * std::fabs(p.lb(i));
-    const double hi = ax_(i) - p.ub(i) - t - kFeasTol * std::fabs(p.ub(i));
-    const double v = lo > hi ? lo : hi;
-    score_(i) = (v > 0.0 ? v : 0.0) * inv_l1_(i) * free_(i);
-  }
+  // pos(v) = v + |v| (twice the positive part) instead of max(v, 0): Eigen's
+  // max() trips a GCC 12 AVX-512 false warning. Infinite bounds were
+  // replaced by +-1e300 in lb_eff_/ub_eff_, so v is never -inf + inf.
+  const auto t = (kFeasTol * detail::maxAbs(x)) * l1_.array();
+  const auto lo = lb_eff_.array() - ax_.array() - t;
+  const auto hi = ax_.array() - ub_eff_.array() - t;
+  score_ = ((lo + lo.abs()) + (hi + hi.abs())) * weight_.array();
   int best = -1;
   double best_v = 0;
   for (int i = 0; i < M; ++i) {
