@@ -135,15 +135,28 @@ $(OMNILEAP_LIB): $(foreach m,$(CONTROL_MODULES),$(call module_objs,$(m),release)
 lib: $(OMNILEAP_LIB)
 
 # --------------------------------------------------------------- tools ----
+# tools/<name>/ -> build/bin/<name> (release). make test builds the same tools
+# from the check objects into build/test/<CONFIG>/bin/ (the shell tests use
+# those, through $OMNILEAP_BIN), so a test run compiles every source once.
+# A LIBS file may name "libomnileap": the C library of the same mode.
 TOOL_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tools/*/*.cpp))))
 TOOLS := $(foreach d,$(TOOL_DIRS),$(BIN)/$(notdir $(d)))
+TEST_TOOLS := $(foreach d,$(TOOL_DIRS),$(TESTBIN)/bin/$(notdir $(d)))
+CHECK_OMNILEAP_LIB := $(TESTBIN)/lib/libomnileap.a
+$(CHECK_OMNILEAP_LIB): $(foreach m,$(CONTROL_MODULES),$(call module_objs,$(m),check))
+	@mkdir -p $(@D)
+	@rm -f $@
+	$(Q)ar rcs $@ $(filter %.o,$^)
+omnileap_lib_of = $(if $(filter libomnileap,$(shell cat $(1)/LIBS 2>/dev/null)),$(if $(filter check,$(2)),$(CHECK_OMNILEAP_LIB),$(OMNILEAP_LIB)))
+# $(1) tool dir, $(2) mode, $(3) output dir, $(4) link flags
 define TOOL_RULES
-$(BIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/release/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),release) $(CONFIG_STAMP)
+$(3)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/$(2)/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),$(2)) $(call omnileap_lib_of,$(1),$(2)) $(CONFIG_STAMP)
 	@mkdir -p $$(@D)
 	@$(if $(Q),echo "  LD   $$@")
-	$(Q)$(CXX) $(RELEASE_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON) $$(TOOL_LDLIBS_$(notdir $(1)))
+	$(Q)$(CXX) $(4) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON) $$(if $$(filter release,$(2)),$$(TOOL_LDLIBS_$(notdir $(1))))
 endef
-$(foreach d,$(TOOL_DIRS),$(eval $(call TOOL_RULES,$(d))))
+$(foreach d,$(TOOL_DIRS),$(eval $(call TOOL_RULES,$(d),release,$(BIN),$(RELEASE_FLAGS))))
+$(foreach d,$(TOOL_DIRS),$(eval $(call TOOL_RULES,$(d),check,$(TESTBIN)/bin,$(CHECK_FLAGS))))
 
 # --------------------------------------------------------------- tests ----
 # tests/unit/<group>/*.cpp -> one gtest binary per group (check mode).
@@ -190,7 +203,7 @@ SECOND_CONFIG := mini_cheetah_24nm
 all: $(OMNILEAP_LIB) $(TOOLS) $(TESTS) $(BENCHES)
 
 tools: $(TOOLS)
-tests-build: $(TESTS) $(TOOLS) $(TEST_EXTRA_DEPS)
+tests-build: $(TESTS) $(TEST_TOOLS) $(TEST_EXTRA_DEPS)
 
 test: tests-build
 	@$(MAKE) --no-print-directory CONFIG=$(SECOND_CONFIG) second-config-tests

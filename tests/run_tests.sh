@@ -19,6 +19,9 @@ passed=0; failed=0; skipped=0
 failures=()
 log_dir=build/test-logs
 mkdir -p "$log_dir"
+# The shell tests run the tools built from the check objects of this config.
+export OMNILEAP_BIN="$PWD/build/test/$config/bin"
+export OMNILEAP_CONFIG="$config"
 
 run_gtest() { # run_gtest <binary> <label>
   local bin=$1 label=$2 json="$log_dir/$2.json" log="$log_dir/$2.log"

@@ -6,7 +6,7 @@
 # with a non-zero exit.
 set -u
 cd "$(dirname "$0")/../.." || exit 2
-bin=build/bin/canlog
+bin=${OMNILEAP_BIN:-build/bin}/canlog
 [ -x "$bin" ] || make -s "$bin" >/dev/null || { echo "cannot build $bin"; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -81,7 +81,7 @@ cat >"$tmp/act.log" <<'LOG'
 (1436509052.249913) can3 003#FFFFFFFFFFFFFFFE
 (1436509052.250013) can4 100#7FFC0000000000A5
 LOG
-if [ "$(cat build/bin/.config 2>/dev/null)" = mini_cheetah ]; then
+if [ "${OMNILEAP_CONFIG:-$(cat build/bin/.config 2>/dev/null)}" = mini_cheetah ]; then
   "$bin" decode --csv "$tmp/act.log" >"$tmp/dec.csv"
   check "decode command row" grep -qx '1436509052.249713,can0,0,002,cmd,FR_hip,0.999657,-2.015873,19.902320,0.499389,2.993407,""' "$tmp/dec.csv"
   check "decode reply row" grep -qx '1436509052.249813,can0,0,000,reply,FR_hip,-1.000038,9.984127,,,-4.004396,""' "$tmp/dec.csv"

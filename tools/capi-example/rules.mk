@@ -1,3 +1,2 @@
-# The C-interface example links the controller only through libomnileap.a.
-TOOL_LDLIBS_capi-example := $(OMNILEAP_LIB)
-$(BIN)/capi-example: $(OMNILEAP_LIB)
+# The C-interface example links the controller only through libomnileap.a
+# (its LIBS file names "libomnileap": the library of the same build mode).
