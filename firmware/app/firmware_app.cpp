@@ -39,10 +39,12 @@ FirmwareApp::FirmwareApp(can::CanBus* const (&buses)[kIoBuses], platform::Clock&
       clock_(clock),
       taps_(buses, cfg.log_frames ? cfg.rings : nullptr, &clock),
       io_(taps_.ptr),
+      startup_(cfg.startup),
       sched_(clock, schedConfig(this, &FirmwareApp::onOverrunSafe)) {
   const StageFn fns[kNumStages] = {&FirmwareApp::canRx, &FirmwareApp::control, &FirmwareApp::safety,
                                    &FirmwareApp::canTx, &FirmwareApp::log,     &FirmwareApp::monitor};
   sched_.addStages(kStageTable, fns, this);
+  startup_.start();
   AppStatus s;
   fillStatus(s);
   status_.write(s);
@@ -52,11 +54,8 @@ void FirmwareApp::restart() {
   sup_ = SafetySupervisor();
   sched_.clearConsecutive();
   mode_ = AppMode::kStartup;
-  startup_sent_tick_ = -1;
+  startup_.start();
   stand_since_ = -1.0;
-  // Replies decoded so far describe the robot before the restart: hand over
-  // only on replies and an IMU sample received after this tick.
-  handover_after_tick_ = tick_;
   ++restarts_;
 }
 
@@ -71,23 +70,20 @@ void FirmwareApp::canRx(void* self) {
   a->tick_ = int64_t(a->sched_.tickIndex());
   a->t_ = double(a->tick_) * (double(kT.period_ns) * 1e-9);
   a->io_.receive(a->tick_, a->t_);
-  if (a->mode_ == AppMode::kStartup) a->startupRx();
+  if (a->mode_ != AppMode::kRun) a->startupRx();
 }
 
 void FirmwareApp::startupRx() {
-  int missing = 0;
-  for (int j = 0; j < kNumJoints; ++j) missing += io_.lastReplyTick(j) <= handover_after_tick_ ? 1 : 0;
-  const bool imu = io_.lastImuTick() > handover_after_tick_;
-  if (missing == 0 && imu) {
-    const SensorData& s = io_.sensors();
-    ctrl_.reset(s);
+  startup_out_ = &startup_.tick(io_.health(), io_.sensors());
+  if (startup_.done()) {
+    ctrl_.reset(io_.sensors());
     sup_.arm(tick_);
     mode_ = AppMode::kRun;
     stand_since_ = -1.0;
-    return;
-  }
-  if (tick_ - (handover_after_tick_ < 0 ? 0 : handover_after_tick_) >= cfg_.startup_timeout_ticks)
+    startup_out_ = nullptr;  // the controller commands this tick
+  } else if (startup_.failed()) {
     mode_ = AppMode::kFailed;
+  }
 }
 
 void FirmwareApp::runProgram(double t) {
@@ -128,15 +124,15 @@ void FirmwareApp::canTx(void* self) {
     if (a->out_) a->io_.send(*a->out_);
     return;
   }
-  if (a->mode_ != AppMode::kStartup) return;
-  // Start-up: enter motor mode on every motor that has not answered yet, at
-  // once and then every startup_retry_ticks (the board answers every frame,
-  // also in REST mode, so one reply means it is there).
-  if (a->startup_sent_tick_ >= 0 && a->tick_ - a->startup_sent_tick_ < a->cfg_.startup_retry_ticks) return;
-  for (int j = 0; j < kNumJoints; ++j)
-    if (a->io_.lastReplyTick(j) <= a->handover_after_tick_)
-      a->io_.sendSpecial(j, actuator::SpecialCommand::kEnterMotorMode);
-  a->startup_sent_tick_ = a->tick_;
+  // Start-up (or its fault): its enter-motor-mode frames, then its command
+  // through the supervisor's limits (its watchdogs are not armed yet).
+  const StartupOutput* o = a->startup_out_;
+  if (!o) return;
+  for (int i = 0; i < o->n_enter; ++i) a->io_.sendSpecial(o->enter_joint[i], actuator::SpecialCommand::kEnterMotorMode);
+  if (o->send_command) {
+    a->out_ = &a->sup_.filter(o->command);
+    a->io_.send(*a->out_);
+  }
 }
 
 void FirmwareApp::log(void* self) {

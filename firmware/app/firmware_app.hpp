@@ -6,10 +6,11 @@
 // (controller time = tick * period), so a back-to-back timing run and a
 // paced run see the same controller behaviour.
 //
-// Modes: kStartup (enter motor mode on every motor, wait until all 12 have
-// replied and an IMU sample arrived, then reset the controller at the
-// measured pose and arm the supervisor) -> kRun. kFailed when start-up timed
-// out: nothing more is sent.
+// Modes: kStartup (firmware/startup's StartupSequence: motors into motor
+// mode one per bus at a time, zero-torque hold reading the posture, stand-up,
+// settle; its commands pass the supervisor's limits) -> kRun once it is done
+// (controller reset at the measured pose, supervisor armed). kFailed when
+// the start-up faulted: its damped command keeps going out.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +22,7 @@
 #include "firmware/app/tap_bus.hpp"
 #include "firmware/io/robot_io.hpp"
 #include "firmware/safety/safety_supervisor.hpp"
+#include "firmware/startup/startup_sequence.hpp"
 #include "firmware/scheduler/scheduler.hpp"
 
 namespace omnileap::fw {
@@ -31,10 +33,9 @@ const char* appModeName(AppMode m);
 struct AppConfig {
   JumpProgram program;
   LogRings* rings = nullptr;   // null: no traffic log, no CSV rows
+  config::StartupParams startup = config::kStartup;
   bool log_frames = true;      // (with rings) copy every CAN frame
   bool log_rows = true;        // (with rings) one StateRow per tick
-  int startup_timeout_ticks = 500;
-  int startup_retry_ticks = 20;  // re-send enter-motor-mode to silent motors
 };
 
 // What the monitor stage publishes (seqlock; any thread may read).
@@ -64,12 +65,13 @@ class FirmwareApp {
   const jump::JumpController& controller() const { return ctrl_; }
   const SafetySupervisor& supervisor() const { return sup_; }
   const RobotIo& io() const { return io_; }
+  const StartupSequence& startup() const { return startup_; }
   AppMode mode() const { return mode_; }
   int64_t tickIndex() const { return tick_; }
   void readStatus(AppStatus& out) const { status_.read(out); }
   // Between ticks, control thread only: leave SAFE / FAILED and run the
-  // start-up hand-over again (controller reset at the measured pose, a fresh
-  // supervisor armed). For test rigs whose model was reset standing (the
+  // whole start-up sequence again (then controller reset at the measured
+  // pose, a fresh supervisor armed). For test rigs whose model was reset standing (the
   // --timing run after a fall); a real robot is restarted by power-cycling.
   void restart();
   int restarts() const { return restarts_; }
@@ -101,6 +103,7 @@ class FirmwareApp {
   RobotIo io_;
   jump::JumpController ctrl_;
   SafetySupervisor sup_;
+  StartupSequence startup_;
   Scheduler sched_;
   SeqlockCell<AppStatus> status_;
 
@@ -110,8 +113,7 @@ class FirmwareApp {
   ActuatorCommand cmd_{};      // the controller's command
   const ActuatorCommand* out_ = nullptr;  // what can_tx sends this tick (null: nothing)
   int64_t overrun_safe_ = 0;
-  int64_t startup_sent_tick_ = -1;
-  int64_t handover_after_tick_ = -1;  // start-up needs replies newer than this tick
+  const StartupOutput* startup_out_ = nullptr;  // this tick's start-up output
   int next_ = 0;               // next program entry
   int issued_ = 0;
   int restarts_ = 0;

@@ -327,12 +327,8 @@ std::string describeSafe(const fw::FirmwareApp& app) {
 }
 
 std::string startupFailure(const fw::FirmwareApp& app) {
-  std::string m = "start-up failed after " + std::to_string(app.tickIndex()) + " ticks:";
-  std::string silent;
-  for (int j = 0; j < kNumJoints; ++j)
-    if (app.io().lastReplyTick(j) < 0) silent += std::string(silent.empty() ? "" : ",") + actuator::jointName(j);
-  if (!silent.empty()) m += " no reply from " + silent + ";";
-  if (app.io().lastImuTick() < 0) m += " no IMU sample on bus " + std::to_string(config::kImuCan.bus) + ";";
+  std::string m = "start-up failed at tick " + std::to_string(app.tickIndex()) + ": " + app.startup().faultText();
+  if (app.io().lastImuTick() < 0) m += "; no IMU sample ever arrived on bus " + std::to_string(config::kImuCan.bus);
   return m;
 }
 
@@ -423,6 +419,14 @@ int main(int argc, char** argv) {
   fw::AppConfig cfg;
   cfg.program = program;
   cfg.rings = logging ? &rings : nullptr;
+  if (o.sim) {
+    // The built-in model starts standing (settled on its feet), not lying
+    // folded like the real robot: the full 200 ms zero-torque hold would let
+    // it collapse until the knees pass their 2.8 rad limit and the start-up
+    // refuses the posture. A 5-tick hold still reads the posture; the
+    // stand-up and settle run as on the robot.
+    cfg.startup.hold_ticks = 5;
+  }
   cfg.log_frames = !o.log_can.empty();
   cfg.log_rows = !o.log_csv.empty();
   fwtool::Logger logger(rings, bus_names);

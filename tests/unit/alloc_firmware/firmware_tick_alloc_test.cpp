@@ -1,7 +1,8 @@
 // Zero heap allocations in the whole firmware tick: this binary replaces the
 // global operator new/delete and malloc/calloc/realloc/free with counting
 // versions (the pattern of tests/unit/alloc), builds the firmware exactly as
-// omnileap-fw --sim does (FirmwareApp on five in-process CAN buses, the
+// omnileap-fw --sim does (FirmwareApp on five in-process CAN buses, its
+// start-up sequence, the
 // built-in model behind hil/emulator, the traffic/CSV log rings), and runs
 // 10,000 ticks of every stage (can_rx, control, safety, can_tx, log,
 // monitor) with a repeating jump program; the allocation counter must not
@@ -116,6 +117,7 @@ TEST(FirmwareAlloc, TenThousandFirmwareTicksWithJumps) {
   cfg.program.repeat = true;
   cfg.program.dwell_s = 0.3;
   cfg.rings = &rig.rings;
+  cfg.startup.hold_ticks = 5;  // the model starts standing (as omnileap-fw --sim)
   static fw::FirmwareApp app(rig.fw_side, rig.clock, cfg);
   Hook hook{&rig, &app};
   fw::LoopHooks hooks;
@@ -133,7 +135,7 @@ TEST(FirmwareAlloc, TenThousandFirmwareTicksWithJumps) {
   EXPECT_EQ(g_allocs, 0) << "heap allocations inside 10,000 firmware ticks";
   EXPECT_EQ(app.mode(), fw::AppMode::kRun);
   for (int ph = 0; ph < 5; ++ph) EXPECT_TRUE(hook.seen[ph]) << "phase " << jump::toString(jump::Phase(ph));
-  EXPECT_GE(app.jumpsIssued(), 5);
+  EXPECT_GE(app.jumpsIssued(), 3);  // after the ~2.3 s start-up sequence
   // Every stage ran (the monitor at 10 Hz: 1000 times).
   const fw::Scheduler& s = app.scheduler();
   for (int i = 0; i < s.stageCount(); ++i) {
