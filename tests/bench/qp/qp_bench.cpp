@@ -2,8 +2,8 @@
 // (build/bench/vmc_iid.txt, made by tests/bench/qp/rules.mk):
 //   qp_solve       cold solve of one instance, including the copy from the
 //                  file's dense row-major arrays into QpProblem<12, 20>
-//   qp_solve_warm  (build/bench/vmc_traj.txt) the same, on the smooth
-//                  trajectory file, to show the effect of similar ticks
+//   qp_solve_traj  (build/bench/vmc_traj.txt) the same cold solve on the
+//                  smooth trajectory file (no warm start yet)
 // and the largest force difference to the slow long-double reference solver.
 // QP_BENCH_IID / QP_BENCH_TRAJ override the file paths.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     bench::doNotOptimize(s.x);
   });
   if (!traj.empty()) {
-    run.instrStage("qp_solve_warm", [&](size_t i) {
+    run.instrStage("qp_solve_traj", [&](size_t i) {
       convert(traj[i % traj.size()].data(), p);
       solver.solve(p, s);
       bench::doNotOptimize(s.x);
@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
   run.recordValue("qp_mean_iterations", sum_iter / double(iid.size()));
   run.recordValue("qp_max_iterations", double(max_iter));
   run.recordValue("qp_max_force_diff_to_reference_N", max_df);
+  std::printf("  max |f - f_ref| over %zu instances: %.3e N (reference: long-double primal active set)\n", n_ref, max_df);
 
   const size_t n = run.count(iid.size());
   for (int pass = 0; pass < 2; ++pass) {  // first pass warms caches and the CPU clock
