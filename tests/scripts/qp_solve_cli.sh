@@ -2,7 +2,7 @@
 # qp-solve on small problems solved by hand, a malformed line, an unsupported
 # size, comments and blank lines, --help and bad invocations.
 set -u
-bin=build/bin/qp-solve
+bin=${OMNILEAP_BIN:-build/bin}/qp-solve
 [ -x "$bin" ] || { echo "skipped: $bin not built (make build/bin/qp-solve)"; exit 77; }
 fail=0
 tmp=$(mktemp -d)
