@@ -176,6 +176,7 @@ void JumpController::pushControl(const SensorData& s, ActuatorCommand& out, doub
   in.body.omega_body = e.omega_body;
   in.ref.p = ref.p;
   in.ref.v = ref.v;
+  in.ref.a = ref.a;
   in.ref.R = rotZ(yaw0_ + yaw);
   in.ref.omega_body = in.ref.R.transpose() * Vec3(0.0, 0.0, yaw_rate);
   in.q = s.joints.q;

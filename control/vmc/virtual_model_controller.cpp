@@ -57,6 +57,17 @@ bool VirtualModelController::inputValid(const VmcInput& in) const {
   return true;
 }
 
+void VirtualModelController::capHorizontalDemand(Vec3& a_ref) const {
+  const double support = a_ref.z() + config::kRobot.gravity;
+  const double cap = extra_.horizontal_friction_fraction * weights_.mu * (support > 0.0 ? support : 0.0);
+  const double h = std::sqrt(a_ref.x() * a_ref.x() + a_ref.y() * a_ref.y());
+  if (h > cap) {
+    const double k = h > 0.0 ? cap / h : 0.0;
+    a_ref.x() *= k;
+    a_ref.y() *= k;
+  }
+}
+
 VmcStatus VirtualModelController::compute(const VmcInput& in, VmcOutput& out) {
   if (!inputValid(in)) {
     out.f_world.setZero();
@@ -88,6 +99,8 @@ VmcStatus VirtualModelController::compute(const VmcInput& in, VmcOutput& out) {
 
   // Virtual spring-dampers -> desired wrench.
   out.a_ref = comAccelerationRef(body_gains_, in.ref.p, in.ref.v, in.body.p, in.body.v);
+  out.a_ref += extra_.accel_feedforward * in.ref.a;
+  capHorizontalDemand(out.a_ref);
   out.wdot_ref =
       attitudeAccelerationRef(body_gains_, in.ref.R, in.ref.omega_body, R, in.body.omega_body);
   out.wrench_desired = desiredWrench(body_gains_, R, out.a_ref, out.wdot_ref);

@@ -53,6 +53,9 @@ struct VmcReference {
   Vec3 v = Vec3::Zero();               // world, from the planner
   Mat3 R = Mat3::Identity();           // attitude reference, world <- body
   Vec3 omega_body = Vec3::Zero();      // reference angular rate, its own body frame
+  // Planner acceleration, world. The paper feeds none forward (Sec. III-B);
+  // it is added scaled by kVmcExtra.accel_feedforward (0 = the paper).
+  Vec3 a = Vec3::Zero();
 };
 
 struct VmcInput {
@@ -100,6 +103,9 @@ class VirtualModelController {
 
  private:
   bool inputValid(const VmcInput& in) const;
+  // Caps the horizontal part of a_ref at extra_.horizontal_friction_fraction
+  // * mu * (g + a_z) (zero when the vertical demand is below free fall).
+  void capHorizontalDemand(Vec3& a_ref) const;
 
   BodyPdGains body_gains_;
   GrfQpWeights weights_;

@@ -31,7 +31,7 @@ inline constexpr PlannerParams kPlanner{
     {0.40, 0.30, 0.30},
     0.20,
     0.40,
-    3.9,   // 0.8 * mu * g with mu = 0.5 (Table I)
+    2.4,   // 0.8 * mu * g with mu = 0.5 (Table I)
 };
 
 static_assert(kPlanner.phase_fraction[0] > 0.0 && kPlanner.phase_fraction[1] > 0.0 &&

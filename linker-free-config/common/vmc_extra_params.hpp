@@ -21,8 +21,17 @@ struct VmcExtraParams {
   double qp_feasibility_tolerance;
   // Iteration bound given to the QP solver (0: the solver's default).
   int qp_max_iterations;
+  // The CoM PD's horizontal acceleration demand is capped at this fraction
+  // of mu (g + a_z): the feet cannot push the single rigid body sideways
+  // harder than friction allows, and an unreachable force demand makes the
+  // QP give up the moment rows (Q weighs them against the forces), so the
+  // attitude runs away during sideways pushes. 1e9 disables the cap.
+  double horizontal_friction_fraction;
+  // Share of the planner's acceleration fed forward into a_ref. The paper
+  // uses none (0); see README "Deviations" for what the built-in model shows.
+  double accel_feedforward;
 };
 
-inline constexpr VmcExtraParams kVmcExtra{1e-3, 1e-6, 0};
+inline constexpr VmcExtraParams kVmcExtra{1e-3, 1e-6, 0, 0.9, 1.0};
 
 }  // namespace omnileap::config
