@@ -34,6 +34,9 @@ $(error CONFIG=$(CONFIG): no $(CONFIG_DIR)/omnileap_config.hpp; available: $(not
 endif
 -include $(CONFIG_DIR)/config.mk
 
+# V=1 shows the full command lines.
+Q := $(if $(V),,@)
+
 B := build
 OBJROOT := $(B)/obj/$(CONFIG)
 BIN := $(B)/bin
@@ -100,8 +103,6 @@ $(foreach m,$(MODULES),$(foreach x,release check callgrind,$(eval $(call MODULE_
 libs_of = $(foreach m,$(filter $(MODULES),$(shell cat $(1)/LIBS 2>/dev/null)),$(call lib_path,$(m),$(2)))
 
 # ------------------------------------------------------------- compile ----
-# V=1 shows the full command lines.
-Q := $(if $(V),,@)
 $(OBJROOT)/release/%.o: %.cpp | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  CXX  $< [$(CONFIG) release]")
