@@ -3,6 +3,8 @@
 // logs around firmware/app's FirmwareApp, sets up the real-time environment
 // (platform/), and runs the 1 kHz loop (firmware/app/run_loop). --timing
 // measures every stage of the full pipeline against the built-in model.
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 
 #include <atomic>
@@ -265,6 +267,8 @@ struct Recorder {
   long long done_ticks = 0;
   int program_size = 0;
   bool restart_on_safe = false;
+  bool breathe = false;
+  int since_breath = 0;
   std::vector<std::string> safe_log;  // causes of the safe states that led to a restart (first 20)
   SimRig* rig = nullptr;
 
@@ -304,6 +308,14 @@ struct Recorder {
       r->emu->tick(1e-3);
       if (r->record) r->model.push_back(r->clock->now_ns() - t0);
     }
+    // Back to back under SCHED_FIFO the loop would use the CPU 100 % and hit
+    // the kernel's RT throttling (sched_rt_runtime_us: 950 ms per 1 s), a
+    // ~50 ms stall that is not the firmware's. Yield 2 ms every 200 ticks,
+    // outside every measurement.
+    if (r->breathe && ++r->since_breath >= 200) {
+      r->since_breath = 0;
+      platform::sleepUntil(platform::monotonicNs() + 2000000);
+    }
     if (r->stop_after_done_ticks >= 0) {
       const bool done = r->app->jumpsIssued() >= r->program_size &&
                         r->app->controller().status().phase == jump::Phase::kStand;
@@ -332,7 +344,13 @@ std::string startupFailure(const fw::FirmwareApp& app) {
   return m;
 }
 
+// The --stress load: SCHED_OTHER (it is spawned by the control thread and
+// would inherit SCHED_FIFO; an RT busy loop would also eat the RT bandwidth
+// the kernel shares between cores and throttle the control thread).
 void busyLoop(std::atomic<bool>* stop, int cpu) {
+  sched_param sp{};
+  sp.sched_priority = 0;
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
   platform::pinToCpu(cpu);
   volatile uint64_t x = 0;
   while (!stop->load(std::memory_order_relaxed)) x = x + 1;
@@ -466,6 +484,7 @@ int main(int argc, char** argv) {
     else if (program.size == 0) ticks = 3000;
   }
 
+  rec.breathe = !paced && priority > 0 && !o.no_rt;
   std::vector<std::string> warnings;
   std::atomic<bool> stress_stop{false};
   std::thread stress;

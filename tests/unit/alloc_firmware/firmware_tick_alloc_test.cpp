@@ -136,11 +136,11 @@ TEST(FirmwareAlloc, TenThousandFirmwareTicksWithJumps) {
   EXPECT_EQ(app.mode(), fw::AppMode::kRun);
   for (int ph = 0; ph < 5; ++ph) EXPECT_TRUE(hook.seen[ph]) << "phase " << jump::toString(jump::Phase(ph));
   EXPECT_GE(app.jumpsIssued(), 3);  // after the ~2.3 s start-up sequence
-  // Every stage ran (the monitor at 10 Hz: 1000 times).
+  // Every stage ran or was skipped on each of its ticks (the monitor at 10 Hz: 100 times in 10 s).
   const fw::Scheduler& s = app.scheduler();
   for (int i = 0; i < s.stageCount(); ++i) {
     fw::StageStats st;
     s.readStage(i, st);
-    EXPECT_EQ(st.count + st.skipped, i == fw::kStageMonitor ? 1000u : 10000u) << s.stage(i).name;
+    EXPECT_EQ(st.count + st.skipped, i == fw::kStageMonitor ? 100u : 10000u) << s.stage(i).name;
   }
 }

@@ -47,11 +47,13 @@ TEST(Seqlock, ReaderNeverSeesATornSnapshot) {
   ASSERT_TRUE(s.addStage(StageDef{"s", 1, 0, 4500, true}, &CostStage::run, &st));
   constexpr uint64_t kTicks = 300000;
   std::atomic<bool> done{false};
+  std::atomic<bool> reader_started{false};
   uint64_t snapshots = 0, bad = 0, nonmonotonic = 0;
 
   std::thread reader([&] {
     uint64_t last_count = 0;
-    while (!done.load(std::memory_order_acquire)) {
+    reader_started.store(true, std::memory_order_release);
+    do {
       StageStats x;
       s.readStage(0, x);
       ++snapshots;
@@ -65,8 +67,11 @@ TEST(Seqlock, ReaderNeverSeesATornSnapshot) {
       if (!ok) ++bad;
       if (x.count < last_count) ++nonmonotonic;
       last_count = x.count;
-    }
+    } while (!done.load(std::memory_order_acquire));
   });
+  // On a loaded machine the reader may start late: the writer waits for it,
+  // so the two really overlap.
+  while (!reader_started.load(std::memory_order_acquire)) std::this_thread::yield();
   int64_t ideal = 0;
   for (uint64_t i = 0; i < kTicks; ++i) {
     clock.set(ideal);
