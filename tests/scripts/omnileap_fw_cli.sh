@@ -3,7 +3,7 @@
 # model writing JSON with the required keys, bad options, and a SocketCAN
 # interface that does not exist on this host.
 set -u
-BIN=build/bin/omnileap-fw
+BIN=${OMNILEAP_BIN:-build/bin}/omnileap-fw
 if [ ! -x "$BIN" ]; then
   echo "omnileap_fw_cli: $BIN not built"; exit 1
 fi
