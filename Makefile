@@ -26,6 +26,10 @@
 
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
+# Build on every core unless a -j was given (CI calls plain "make test").
+ifeq ($(filter -j%,$(MAKEFLAGS)),)
+MAKEFLAGS += -j$(shell nproc)
+endif
 
 CONFIG ?= mini_cheetah
 CONFIG_DIR := linker-free-config/$(CONFIG)
