@@ -13,43 +13,7 @@
 
 #include "hil/closed_loop/closed_loop.hpp"
 
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_calloc(size_t, size_t);
-extern "C" void* __libc_realloc(void*, size_t);
-extern "C" void __libc_free(void*);
-
-namespace {
-volatile long g_allocs = 0;
-volatile bool g_counting = false;
-inline void note() {
-  if (g_counting) g_allocs = g_allocs + 1;
-}
-}  // namespace
-
-extern "C" void* malloc(size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(size_t a, size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-extern "C" void free(void* p) { __libc_free(p); }
-void* operator new(size_t n) {
-  note();
-  void* p = __libc_malloc(n ? n : 1);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
+#include "tests/common/counting_allocator.hpp"
 
 using namespace omnileap;
 
@@ -62,7 +26,7 @@ TEST(ZeroAllocation, CountingAllocatorCountsWhenArmed) {
   g_counting = false;
   std::free(p);
   delete q;
-  EXPECT_EQ(g_allocs, 2);
+  EXPECT_EQ(g_allocs.load(), 2);
 }
 
 TEST(ZeroAllocation, TenThousandTicksThroughEveryPhase) {
@@ -93,7 +57,7 @@ TEST(ZeroAllocation, TenThousandTicksThroughEveryPhase) {
   Eigen::internal::set_is_malloc_allowed(true);
   g_counting = false;
 
-  EXPECT_EQ(g_allocs, 0) << "heap allocations in the 1 kHz path";
+  EXPECT_EQ(g_allocs.load(), 0) << "heap allocations in the 1 kHz path";
   EXPECT_GE(commands, 3);
   const char* names[6] = {"STAND", "PREPARE", "PUSH", "FLIGHT", "LANDING", "SAFE"};
   for (int p = 0; p < 6; ++p) EXPECT_TRUE(seen[p]) << "phase never reached: " << names[p];

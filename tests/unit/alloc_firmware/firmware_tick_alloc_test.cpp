@@ -19,43 +19,7 @@
 #include "hil/emulator/actuator_emulator.hpp"
 #include "platform/clock.hpp"
 
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_calloc(size_t, size_t);
-extern "C" void* __libc_realloc(void*, size_t);
-extern "C" void __libc_free(void*);
-
-namespace {
-volatile long g_allocs = 0;
-volatile bool g_counting = false;
-inline void note() {
-  if (g_counting) g_allocs = g_allocs + 1;
-}
-}  // namespace
-
-extern "C" void* malloc(size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(size_t a, size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-extern "C" void free(void* p) { __libc_free(p); }
-void* operator new(size_t n) {
-  note();
-  void* p = __libc_malloc(n ? n : 1);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
+#include "tests/common/counting_allocator.hpp"
 
 using namespace omnileap;
 
@@ -105,7 +69,7 @@ TEST(FirmwareAlloc, CountingAllocatorCountsWhenArmed) {
   g_counting = false;
   std::free(p);
   delete q;
-  EXPECT_EQ(g_allocs, 2);
+  EXPECT_EQ(g_allocs.load(), 2);
 }
 
 TEST(FirmwareAlloc, TenThousandFirmwareTicksWithJumps) {
@@ -132,7 +96,7 @@ TEST(FirmwareAlloc, TenThousandFirmwareTicksWithJumps) {
   g_counting = false;
 
   EXPECT_EQ(ran, 10000u);
-  EXPECT_EQ(g_allocs, 0) << "heap allocations inside 10,000 firmware ticks";
+  EXPECT_EQ(g_allocs.load(), 0) << "heap allocations inside 10,000 firmware ticks";
   EXPECT_EQ(app.mode(), fw::AppMode::kRun);
   for (int ph = 0; ph < 5; ++ph) EXPECT_TRUE(hook.seen[ph]) << "phase " << jump::toString(jump::Phase(ph));
   EXPECT_GE(app.jumpsIssued(), 3);  // after the ~2.3 s start-up sequence

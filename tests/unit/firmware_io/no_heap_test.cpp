@@ -16,20 +16,7 @@
 #include "hil/emulator/actuator_emulator.hpp"
 #include "tests/unit/firmware_io/fw_rig.hpp"
 
-namespace {
-std::atomic<long> g_allocs{0};
-}
-
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "tests/common/counting_allocator.hpp"
 
 using namespace omnileap;
 

@@ -10,21 +10,7 @@
 #include "drivers/slcan/slcan_bus.hpp"
 #include "hil/emulator/slcan_adapter_emulator.hpp"
 
-namespace {
-std::atomic<long> g_allocs{0};
-}
-
-// GCC cannot see that these deletes pair with the malloc-based new below.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "tests/common/counting_allocator.hpp"
 
 using namespace omnileap;
 using namespace omnileap::can;
