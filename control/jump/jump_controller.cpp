@@ -198,24 +198,25 @@ void JumpController::pushControl(const SensorData& s, ActuatorCommand& out, doub
   status_.v_ref = ref.v;
 }
 
-void JumpController::tick(const SensorData& s, ActuatorCommand& out) {
+bool JumpController::estimateStage(const SensorData& s) {
   ++tick_count_;
-  if (status_.phase == Phase::kSafe) {
-    dampingCommand(out);
-    return;
-  }
+  if (status_.phase == Phase::kSafe) return false;
   const SafeReason bad = checkSensors(s);
   if (bad != SafeReason::kNone) {
-    goSafe(bad, out);
-    return;
+    status_.phase = Phase::kSafe;
+    status_.safe_reason = bad;
+    return false;
   }
   estimator_.update(s, status_.scheduled_contact);
+  return true;
+}
+
+void JumpController::planStage(const SensorData& s) {
+  if (status_.phase == Phase::kSafe) return;
   const double t = s.time;
   const double tp = t - status_.phase_start;
   const auto& J = config::kJump;
-  const long wbc_every = long(J.wbc_period_ticks);
-
-  // Phase transitions (time-scheduled).
+  // Phase transitions (time-scheduled); the plan is solved at PUSH entry.
   switch (status_.phase) {
     case Phase::kStand:
       if (has_pending_) enter(Phase::kPrepare, t);
@@ -247,7 +248,11 @@ void JumpController::tick(const SensorData& s, ActuatorCommand& out) {
     case Phase::kSafe:
       break;
   }
+}
 
+void JumpController::controlStage(const SensorData& s, ActuatorCommand& out) {
+  const double t = s.time;
+  const long wbc_every = long(config::kJump.wbc_period_ticks);
   const bool phase_changed = (status_.phase_start == t);
   switch (status_.phase) {
     case Phase::kStand:
@@ -267,6 +272,11 @@ void JumpController::tick(const SensorData& s, ActuatorCommand& out) {
       return;
   }
   if (!clampCommand(out)) goSafe(SafeReason::kBadOutput, out);
+}
+
+void JumpController::tick(const SensorData& s, ActuatorCommand& out) {
+  if (estimateStage(s)) planStage(s);
+  controlStage(s, out);
 }
 
 }  // namespace omnileap::jump

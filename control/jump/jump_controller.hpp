@@ -59,8 +59,18 @@ class JumpController {
   // A new jump; accepted only in STAND and when finite. The take-off state is
   // clamped into Table I's box (reported in status().command_clamped).
   bool command(const JumpCommand& cmd);
-  // One 1 kHz tick.
+  // One 1 kHz tick = estimateStage, planStage (when the estimate is good),
+  // controlStage. The firmware calls the three as separate scheduler stages
+  // so that each has its own budget and counters; with the same sensors they
+  // give exactly what tick() gives.
   void tick(const SensorData& s, ActuatorCommand& out);
+  // Input guard + state estimator. False when the controller is SAFE.
+  bool estimateStage(const SensorData& s);
+  // Time-scheduled phase transitions; solves the min-jerk plan at PUSH entry.
+  void planStage(const SensorData& s);
+  // The active phase's controller (WBC, VMC, flight PD or damping) -> out,
+  // clamped to the joint limits.
+  void controlStage(const SensorData& s, ActuatorCommand& out);
 
   const ControllerStatus& status() const { return status_; }
   const est::EstimatedState& estimate() const { return estimator_.state(); }

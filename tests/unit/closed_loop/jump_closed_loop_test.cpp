@@ -122,3 +122,39 @@ TEST(JumpClosedLoop, GarbageSensorsNeverProduceANonFiniteCommand) {
     }
   }
 }
+
+// The firmware runs the controller as three scheduler stages (estimate, plan,
+// control). A shadow controller driven by the stages, fed the same sensors
+// as the loop's own (which uses tick()), must command bit-identical outputs
+// on every tick of a whole jump: the split changes nothing but where the
+// work is timed.
+TEST(JumpClosedLoop, StagesInSequenceEqualTick) {
+  hil::ClosedLoop& loop = freshLoop();
+  // Both controllers start from the same reset on the same sensors.
+  loop.resetStanding();
+  jump::JumpController shadow;
+  shadow.reset(loop.sim().sensors(), loop.sim().truth().position.x(), loop.sim().truth().position.y());
+  const jump::JumpCommand cmd{M_PI / 4, 0.15, 0.0};  // front-left
+  ASSERT_TRUE(loop.command(cmd));
+  ASSERT_TRUE(shadow.command(cmd));
+  int mismatches = 0;
+  std::vector<jump::Phase> seen;
+  for (int k = 0; k < 2500; ++k) {
+    const SensorData s = loop.sim().sensors();
+    ActuatorCommand out{};
+    if (shadow.estimateStage(s)) shadow.planStage(s);
+    shadow.controlStage(s, out);
+    loop.step();
+    const ActuatorCommand& ref = loop.lastCommand();
+    for (int j = 0; j < kNumJoints; ++j) {
+      const JointCommand &a = out.joint[j], &b = ref.joint[j];
+      if (a.q_ref != b.q_ref || a.qd_ref != b.qd_ref || a.kp != b.kp || a.kd != b.kd || a.tau_ff != b.tau_ff)
+        ++mismatches;
+    }
+    if (seen.empty() || seen.back() != shadow.status().phase) seen.push_back(shadow.status().phase);
+  }
+  EXPECT_EQ(mismatches, 0);
+  // The run went through the whole jump, so every stage path was compared.
+  EXPECT_GE(seen.size(), 5u);
+  EXPECT_EQ(shadow.status().jumps_landed, 1);
+}
