@@ -15,4 +15,53 @@ struct EstimatorParams {
 
 inline constexpr EstimatorParams kEstimator{0.2, 0.05, 20.0, 0.001};
 
+
+// Linear Kalman filter estimator (control/estimator/kalman_estimator.hpp).
+// Standard deviations; the filter squares them. Why each default:
+struct KalmanEstimatorParams {
+  // Process: the IMU's acceleration error per 1 ms sample. A VN-100 class
+  // IMU has ~1.4e-3 m/s^2/sqrt(Hz) white noise (0.045 m/s^2 per sample at
+  // 1 kHz), but on a jumping robot the trunk vibrates and the accelerometer
+  // is not at the body origin (omega x (omega x r) and alpha x r, a few
+  // m/s^2 during a push), so the model error dominates: 1.0 m/s^2.
+  double accel_std;
+  // Extra random walk of the body position per tick (m): integration and
+  // timing error not covered by accel_std.
+  double position_process_std;
+  // Random walk of a stance foot per tick (m): rubber foot rolling and
+  // slipping. 0.1 mm per ms (0.1 m/s of slip at 1 sigma) lets a slipping
+  // foot move rather than drag the body estimate along.
+  double foot_process_std;
+  // Measurement: stance foot position relative to the body from the leg
+  // kinematics (m): link lengths, encoder offsets, foot radius.
+  double foot_position_std;
+  // Measurement: body velocity implied by one stance foot, -R (J qd + omega
+  // x r) (m/s): encoder velocity noise through J (~0.2 m/rad), foot rolling
+  // and ground compliance during impacts.
+  double foot_velocity_std;
+  // Measurement: stance foot height = 0 (m): flat ground, foot compression.
+  double foot_height_std;
+  // After a foot is confirmed down its measurement variances start
+  // suspect_variance_factor times larger and fall linearly to nominal over
+  // trust_ramp_s (the first ms after touchdown the foot still bounces).
+  double trust_ramp_s;
+  double suspect_variance_factor;
+  // Initial uncertainty at reset(): body position (m), velocity (m/s).
+  double initial_position_std;
+  double initial_velocity_std;
+};
+
+inline constexpr KalmanEstimatorParams kKalmanEstimator{
+    1.0,     // accel_std
+    1.0e-5,  // position_process_std
+    1.0e-4,  // foot_process_std
+    2.0e-3,  // foot_position_std
+    0.1,     // foot_velocity_std
+    2.0e-3,  // foot_height_std
+    0.01,    // trust_ramp_s
+    100.0,   // suspect_variance_factor
+    0.01,    // initial_position_std
+    0.1,     // initial_velocity_std
+};
+
 }  // namespace omnileap::config
