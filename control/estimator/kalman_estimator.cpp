@@ -1,5 +1,6 @@
 #include "control/estimator/kalman_estimator.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 
 namespace omnileap::est {
@@ -99,6 +100,32 @@ void KalmanEstimator::anchorFoot(int leg, const Vec3& rel_world) {
   P_.block<3, 3>(f, f) = P_.block<3, 3>(kKfP, kKfP) + sq(prm_.foot_position_std) * Mat3::Identity();
 }
 
+void KalmanEstimator::gateSlippingFeet(const Vec3 v_leg[kNumLegs], const double scale[kNumLegs],
+                                       bool use[kNumLegs]) const {
+  if (!(prm_.slip_gate > 0.0)) return;
+  // Innovation of each foot's velocity against the IMU prediction, before
+  // any foot is applied (so the order of the feet does not matter):
+  // d^2 = nu^T (P_vv + r I)^-1 nu, chi-square with 3 dof for a foot that
+  // holds. A slipping foot reports its own sliding as body velocity.
+  const Mat3 Pvv = P_.block<3, 3>(kKfV, kKfV);
+  const Vec3 v = x_.segment<3>(kKfV);
+  int n_in = 0;
+  bool out[kNumLegs] = {false, false, false, false};
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    if (!use[leg]) continue;
+    const Mat3 S = Pvv + scale[leg] * sq(prm_.foot_velocity_std) * Mat3::Identity();
+    const Vec3 nu = v_leg[leg] - v;
+    const double d2 = nu.dot(S.inverse() * nu);
+    out[leg] = !(d2 <= sq(prm_.slip_gate));
+    if (!out[leg]) ++n_in;
+  }
+  // Every foot disagreeing with the prediction means the prediction is
+  // what is wrong (IMU error built up in flight): keep them all.
+  if (n_in == 0) return;
+  for (int leg = 0; leg < kNumLegs; ++leg)
+    if (out[leg]) use[leg] = false;
+}
+
 void KalmanEstimator::update(const SensorData& s, const bool scheduled[kNumLegs]) {
   if (!initialised_) {
     reset(s);
@@ -133,18 +160,27 @@ void KalmanEstimator::update(const SensorData& s, const bool scheduled[kNumLegs]
   const double var_p = sq(prm_.foot_position_std);
   const double var_v = sq(prm_.foot_velocity_std);
   const double var_h = sq(prm_.foot_height_std);
+  Vec3 v_leg[kNumLegs];
+  double scale[kNumLegs];
+  bool use[kNumLegs];
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    v_leg[leg] = -(st_.R * (legs_[leg].foot_vel_body + st_.omega_body.cross(legs_[leg].foot_body)));
+    scale[leg] = 1.0 + (prm_.suspect_variance_factor - 1.0) * (1.0 - trust_[leg]);
+    use[leg] = confirmed_[leg];
+  }
+  gateSlippingFeet(v_leg, scale, use);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const Vec3 rel = st_.R * legs_[leg].foot_body;
-    if (!confirmed_[leg]) {
+    slipping_[leg] = confirmed_[leg] && !use[leg];
+    if (!use[leg]) {
       anchorFoot(leg, rel);
       continue;
     }
-    const double scale = 1.0 + (prm_.suspect_variance_factor - 1.0) * (1.0 - trust_[leg]);
     const int f = kfFoot(leg);
-    const Vec3 v_leg = -(st_.R * (legs_[leg].foot_vel_body + st_.omega_body.cross(legs_[leg].foot_body)));
-    for (int c = 0; c < 3; ++c) scalarUpdate(f + c, kKfP + c, rel[c], scale * var_p);
-    for (int c = 0; c < 3; ++c) scalarUpdate(kKfV + c, -1, v_leg[c], scale * var_v);
-    scalarUpdate(f + 2, -1, 0.0, scale * var_h);
+    const double k = scale[leg];
+    for (int c = 0; c < 3; ++c) scalarUpdate(f + c, kKfP + c, rel[c], k * var_p);
+    for (int c = 0; c < 3; ++c) scalarUpdate(kKfV + c, -1, v_leg[leg][c], k * var_v);
+    scalarUpdate(f + 2, -1, 0.0, k * var_h);
   }
   publish();
 }

@@ -57,6 +57,9 @@ class KalmanEstimator {
   const KfMatrix& covariance() const { return P_; }
   // 0..1: how far a stance foot is along its trust ramp (0 in the air).
   double footTrust(int leg) const { return trust_[leg]; }
+  // A confirmed stance foot whose velocity failed the slip gate this tick
+  // (treated as in the air for the tick).
+  bool footSlipping(int leg) const { return slipping_[leg]; }
   const config::KalmanEstimatorParams& params() const { return prm_; }
 
  private:
@@ -66,6 +69,9 @@ class KalmanEstimator {
   void scalarUpdate(int a, int b, double y, double r);
   // Foot in the air: f = p + rel_world, uncorrelated kinematic error.
   void anchorFoot(int leg, const Vec3& rel_world);
+  // Clears use[leg] of the stance feet whose velocity is inconsistent with
+  // the prediction (slip gate), unless that would drop every foot.
+  void gateSlippingFeet(const Vec3 v_leg[kNumLegs], const double scale[kNumLegs], bool use[kNumLegs]) const;
   void publish();
 
   config::KalmanEstimatorParams prm_;
@@ -76,6 +82,7 @@ class KalmanEstimator {
   bool confirmed_[kNumLegs] = {false, false, false, false};
   double touchdown_time_[kNumLegs] = {0.0, 0.0, 0.0, 0.0};
   double trust_[kNumLegs] = {0.0, 0.0, 0.0, 0.0};
+  bool slipping_[kNumLegs] = {false, false, false, false};
   double last_time_ = 0.0;
   bool initialised_ = false;
 };

@@ -22,8 +22,10 @@ struct KalmanEstimatorParams {
   // Process: the IMU's acceleration error per 1 ms sample. A VN-100 class
   // IMU has ~1.4e-3 m/s^2/sqrt(Hz) white noise (0.045 m/s^2 per sample at
   // 1 kHz), but on a jumping robot the trunk vibrates and the accelerometer
-  // is not at the body origin (omega x (omega x r) and alpha x r, a few
-  // m/s^2 during a push), so the model error dominates: 1.0 m/s^2.
+  // is not exactly at the body origin (omega x (omega x r), alpha x r with
+  // r ~ 5 cm: ~0.5 m/s^2 during a push), so the model error dominates:
+  // 0.5 m/s^2. (On the built-in model, whose IMU is perfect, 0.5 vs 1.0
+  // halves the PUSH velocity error of a turning jump; see the README.)
   double accel_std;
   // Extra random walk of the body position per tick (m): integration and
   // timing error not covered by accel_std.
@@ -46,13 +48,19 @@ struct KalmanEstimatorParams {
   // trust_ramp_s (the first ms after touchdown the foot still bounces).
   double trust_ramp_s;
   double suspect_variance_factor;
+  // Slip gate: a stance foot whose velocity innovation has a Mahalanobis
+  // distance above slip_gate (against the IMU prediction) is taken as
+  // slipping and skipped for the tick; 0 turns the gate off. 3 rejects ~3 %
+  // of good 3-dof innovations (chi-square) and catches a foot sliding at a
+  // few tenths of a m/s, which the model shows in a turning push.
+  double slip_gate;
   // Initial uncertainty at reset(): body position (m), velocity (m/s).
   double initial_position_std;
   double initial_velocity_std;
 };
 
 inline constexpr KalmanEstimatorParams kKalmanEstimator{
-    1.0,     // accel_std
+    0.5,     // accel_std
     1.0e-5,  // position_process_std
     1.0e-4,  // foot_process_std
     2.0e-3,  // foot_position_std
@@ -60,6 +68,7 @@ inline constexpr KalmanEstimatorParams kKalmanEstimator{
     2.0e-3,  // foot_height_std
     0.01,    // trust_ramp_s
     100.0,   // suspect_variance_factor
+    3.0,     // slip_gate
     0.01,    // initial_position_std
     0.1,     // initial_velocity_std
 };

@@ -210,6 +210,7 @@ TEST(KalmanEstimator, VelocityErrorIsConsistentWithTheCovarianceUnderNoise) {
   prm.position_process_std = 0.0;
   prm.foot_process_std = 1e-9;   // the feet really are fixed
   prm.foot_height_std = 1e-4;    // the ground really is flat
+  prm.slip_gate = 0.0;           // the gate would reject ~3 % of good samples
   est::KalmanEstimator e(prm);
   Vec3 feet[4];
   standingFeet(feet);
@@ -254,4 +255,41 @@ TEST(KalmanEstimator, VelocityErrorIsConsistentWithTheCovarianceUnderNoise) {
   EXPECT_LT(nees, 3.9);
   EXPECT_NEAR(rms / predicted, 1.0, 0.2);
   expectSymmetricPositiveDefinite(e.covariance());
+}
+
+// One foot slides at 0.5 m/s while the body moves at v over the other three:
+// that foot's leg odometry says v - slip. Without the gate the filter
+// averages it in (bias ~ slip / 4 on the velocity); with the gate the foot
+// is flagged as slipping and the estimate stays on the truth.
+TEST(KalmanEstimator, SlipGateRejectsASlidingFoot) {
+  auto run = [](double gate, double& err, bool slipping[4]) {
+    config::KalmanEstimatorParams prm = config::kKalmanEstimator;
+    prm.slip_gate = gate;
+    est::KalmanEstimator e(prm);
+    Vec3 feet[4];
+    standingFeet(feet);
+    const Vec3 v(0.05, 0.0, 0.0);
+    Vec3 p(-0.05, 0.0, 0.27);
+    Vec3 foot_vel[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+    e.reset(sensorsAt(p, v, Quat::Identity(), feet, 0.0), p.x(), p.y());
+    const double dt = 0.001;
+    for (int k = 1; k <= 700; ++k) {
+      if (k == 500) foot_vel[0] = Vec3(0.5, 0.0, 0.0);  // FR starts sliding forward
+      p += v * dt;
+      feet[0] += foot_vel[0] * dt;
+      e.update(sensorsAt(p, v, Quat::Identity(), feet, k * dt, Vec3::Zero(), foot_vel), kStance);
+    }
+    err = (e.state().v - v).norm();
+    for (int leg = 0; leg < 4; ++leg) slipping[leg] = e.footSlipping(leg);
+  };
+  double err_gated = 0, err_open = 0;
+  bool slip_gated[4], slip_open[4];
+  run(3.0, err_gated, slip_gated);
+  run(0.0, err_open, slip_open);
+  std::printf("  velocity error with a sliding foot: gate %.4f m/s, no gate %.4f m/s\n", err_gated, err_open);
+  EXPECT_GT(err_open, 0.05);   // the sliding foot does bias an ungated filter
+  EXPECT_LT(err_gated, 0.01);  // the gate keeps the truth
+  EXPECT_TRUE(slip_gated[0]);
+  for (int leg = 1; leg < 4; ++leg) EXPECT_FALSE(slip_gated[leg]);
+  for (int leg = 0; leg < 4; ++leg) EXPECT_FALSE(slip_open[leg]);
 }

@@ -30,18 +30,20 @@ inline Vec3 ikOrFail(int leg, const Vec3& foot_body) {
 }
 
 // Body at p with orientation R_wb, translating at v (no rotation), feet at
-// feet_world; the IMU reads orientation, zero gyro and the specific force of
-// a body acceleration a_world.
+// feet_world moving at foot_vel_world (null: fixed); the IMU reads
+// orientation, zero gyro and the specific force of a body acceleration
+// a_world.
 inline SensorData sensorsAt(const Vec3& p, const Vec3& v, const Quat& orientation, const Vec3 feet_world[4],
-                            double t, const Vec3& a_world = Vec3::Zero()) {
+                            double t, const Vec3& a_world = Vec3::Zero(), const Vec3* foot_vel_world = nullptr) {
   SensorData s;
   s.time = t;
   const Mat3 R = orientation.toRotationMatrix();
   const double h = 1e-5;
   for (int leg = 0; leg < 4; ++leg) {
+    const Vec3 fv = foot_vel_world ? foot_vel_world[leg] : Vec3::Zero();
     const Vec3 q = ikOrFail(leg, R.transpose() * (feet_world[leg] - p));
-    const Vec3 qp = ikOrFail(leg, R.transpose() * (feet_world[leg] - (p + v * h)));
-    const Vec3 qm = ikOrFail(leg, R.transpose() * (feet_world[leg] - (p - v * h)));
+    const Vec3 qp = ikOrFail(leg, R.transpose() * (feet_world[leg] + fv * h - (p + v * h)));
+    const Vec3 qm = ikOrFail(leg, R.transpose() * (feet_world[leg] - fv * h - (p - v * h)));
     s.joints.q.segment<3>(3 * leg) = q;
     s.joints.qd.segment<3>(3 * leg) = (qp - qm) / (2.0 * h);
   }
