@@ -5,6 +5,15 @@
 // every leg, then a_0 = -IA_0^{-1} pA_0 and the third pass pushes the
 // accelerations down. Gravity is the trunk's fictitious upward acceleration,
 // removed from a_0 at the end. Joint armature adds to D = S^T IA S.
+//
+// Specialised for this tree, because the ABA was ~2/3 of a model step:
+// every joint is revolute about a coordinate axis of its link frame, so a
+// joint rotation only mixes two coordinates (Givens-like updates with the
+// axis a template parameter, instead of 3x3 products with runtime
+// indices), and an articulated inertia is kept as three 3x3 blocks
+// [A B; B^T D] (A, D symmetric) moved to the parent by the closed form of
+// X^T I X (see addToParent). No 6x6 product anywhere. Results equal the
+// generic 6x6 algorithm to rounding (test: ABA vs CRBA + RNEA to 1e-9).
 #include "hil/model/articulated_body.hpp"
 
 #include <cmath>
@@ -12,21 +21,153 @@
 namespace omnileap::hil {
 
 using dyn::kNumLinks;
-using spatial::Transform;
 
 namespace {
+
+using M3 = double[3][3];
+
+// E = Rot(AX, th)^T, th = -axis_sign q: parent -> child coordinates mixes
+// the two coordinates J, K other than the axis:
+//   child_J = c parent_J - s parent_K,  child_K = s parent_J + c parent_K.
+struct CosSin {
+  double c = 1.0, s = 0.0;
+};
+
+template <int AX>
+struct Axis {
+  static constexpr int J = (AX + 1) % 3, K = (AX + 2) % 3;
+
+  static Vec3 toChild(const CosSin& e, const Vec3& x) {
+    Vec3 y;
+    y[AX] = x[AX];
+    y[J] = e.c * x[J] - e.s * x[K];
+    y[K] = e.s * x[J] + e.c * x[K];
+    return y;
+  }
+  static Vec3 toParent(const CosSin& e, const Vec3& x) {
+    Vec3 y;
+    y[AX] = x[AX];
+    y[J] = e.c * x[J] + e.s * x[K];
+    y[K] = -e.s * x[J] + e.c * x[K];
+    return y;
+  }
+  // E^T M E for a general 3x3 block: rows, then columns, mixed alike.
+  static void congruenceGeneral(const CosSin& e, const M3& M, M3& O) {
+    for (int col = 0; col < 3; ++col) {
+      O[AX][col] = M[AX][col];
+      O[J][col] = e.c * M[J][col] + e.s * M[K][col];
+      O[K][col] = -e.s * M[J][col] + e.c * M[K][col];
+    }
+    for (int row = 0; row < 3; ++row) {
+      const double a = O[row][J], b = O[row][K];
+      O[row][J] = e.c * a + e.s * b;
+      O[row][K] = -e.s * a + e.c * b;
+    }
+  }
+  // The same for a symmetric block, upper and lower triangle written.
+  static void congruenceSymmetric(const CosSin& e, const M3& M, M3& O) {
+    const double c = e.c, s = e.s, cc = c * c, ss = s * s, cs = c * s;
+    const double mjj = M[J][J], mkk = M[K][K], mjk = M[J][K];
+    O[AX][AX] = M[AX][AX];
+    O[AX][J] = O[J][AX] = c * M[AX][J] + s * M[AX][K];
+    O[AX][K] = O[K][AX] = -s * M[AX][J] + c * M[AX][K];
+    O[J][J] = cc * mjj + 2.0 * cs * mjk + ss * mkk;
+    O[K][K] = ss * mjj - 2.0 * cs * mjk + cc * mkk;
+    O[J][K] = O[K][J] = cs * (mkk - mjj) + (cc - ss) * mjk;
+  }
+};
+
+struct Motion {  // [w; v] (motion) or [n; f] (force), as two 3-vectors
+  Vec3 w = Vec3::Zero(), v = Vec3::Zero();
+};
+
+// Symmetric 6x6 articulated inertia [A B; B^T D], A and D symmetric.
+struct ArtInertia {
+  M3 A, B, D;
+
+  void setRigid(const spatial::RigidInertia& I) {
+    for (int i = 0; i < 3; ++i)
+      for (int l = 0; l < 3; ++l) {
+        A[i][l] = I.Ibar(i, l);
+        D[i][l] = i == l ? I.m : 0.0;
+      }
+    const Vec3& h = I.h;  // B = skew(h)
+    B[0][0] = 0.0, B[0][1] = -h.z(), B[0][2] = h.y();
+    B[1][0] = h.z(), B[1][1] = 0.0, B[1][2] = -h.x();
+    B[2][0] = -h.y(), B[2][1] = h.x(), B[2][2] = 0.0;
+  }
+  Motion operator*(const Motion& m) const {
+    Motion r;
+    for (int i = 0; i < 3; ++i) {
+      r.w[i] = A[i][0] * m.w[0] + A[i][1] * m.w[1] + A[i][2] * m.w[2] + B[i][0] * m.v[0] + B[i][1] * m.v[1] +
+               B[i][2] * m.v[2];
+      r.v[i] = B[0][i] * m.w[0] + B[1][i] * m.w[1] + B[2][i] * m.w[2] + D[i][0] * m.v[0] + D[i][1] * m.v[1] +
+               D[i][2] * m.v[2];
+    }
+    return r;
+  }
+};
+
+// parent += X^T I X with X = [E 0; -E S  E], S = skew(r). With primes for
+// blocks rotated into parent axes (A' = E^T A E, ...) and G = S D':
+//   D_p = D',  B_p = B' + G,  A_p = A' - P - P^T,  P = (B' + G / 2) S,
+// because -B'S + S B'^T - S D' S = -(K S + (K S)^T) for K = B' + G / 2
+// (S D' S is symmetric and S^T = -S).
+template <int AX>
+void addToParent(const CosSin& e, const Vec3& r, const ArtInertia& I, ArtInertia& parent) {
+  M3 Ar, Br, Dr;
+  Axis<AX>::congruenceSymmetric(e, I.A, Ar);
+  Axis<AX>::congruenceGeneral(e, I.B, Br);
+  Axis<AX>::congruenceSymmetric(e, I.D, Dr);
+  const double rx = r.x(), ry = r.y(), rz = r.z();
+  M3 K;
+  for (int l = 0; l < 3; ++l) {
+    const double g0 = -rz * Dr[1][l] + ry * Dr[2][l];
+    const double g1 = rz * Dr[0][l] - rx * Dr[2][l];
+    const double g2 = -ry * Dr[0][l] + rx * Dr[1][l];
+    parent.B[0][l] += Br[0][l] + g0;
+    parent.B[1][l] += Br[1][l] + g1;
+    parent.B[2][l] += Br[2][l] + g2;
+    K[0][l] = Br[0][l] + 0.5 * g0;
+    K[1][l] = Br[1][l] + 0.5 * g1;
+    K[2][l] = Br[2][l] + 0.5 * g2;
+  }
+  M3 P;
+  for (int i = 0; i < 3; ++i) {
+    P[i][0] = K[i][1] * rz - K[i][2] * ry;
+    P[i][1] = K[i][2] * rx - K[i][0] * rz;
+    P[i][2] = K[i][0] * ry - K[i][1] * rx;
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int l = 0; l < 3; ++l) parent.D[i][l] += Dr[i][l];
+    for (int l = i; l < 3; ++l) {
+      const double a = Ar[i][l] - P[i][l] - P[l][i];
+      parent.A[i][l] += a;
+      if (l != i) parent.A[l][i] += a;
+    }
+  }
+}
+
 // x = A^{-1} b for the symmetric positive definite 6x6 articulated inertia
 // of the trunk, by a plain Cholesky factorisation (Eigen's LLT trips
 // -Wmaybe-uninitialized inside its AVX-512 reductions).
-Vec6 solveSpd6(const Mat6& A, const Vec6& b) {
+Vec6 solveSpd6(const ArtInertia& I, const Vec6& b) {
+  double A[6][6];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      A[r][c] = I.A[r][c];
+      A[r][c + 3] = I.B[r][c];
+      A[r + 3][c] = I.B[c][r];
+      A[r + 3][c + 3] = I.D[r][c];
+    }
   double L[6][6] = {};
   for (int j = 0; j < 6; ++j) {
-    double d = A(j, j);
+    double d = A[j][j];
     for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
     L[j][j] = std::sqrt(d);
     const double inv = 1.0 / L[j][j];
     for (int i = j + 1; i < 6; ++i) {
-      double x = A(i, j);
+      double x = A[i][j];
       for (int k = 0; k < j; ++k) x -= L[i][k] * L[j][k];
       L[i][j] = x * inv;
     }
@@ -44,69 +185,149 @@ Vec6 solveSpd6(const Mat6& A, const Vec6& b) {
   }
   return y;
 }
+
+// v x* (I v) for a rigid inertia: the velocity-product bias force.
+Motion rigidBias(const spatial::RigidInertia& I, const Motion& v) {
+  const Vec3 n = I.Ibar * v.w + I.h.cross(v.v);
+  const Vec3 f = I.m * v.v - I.h.cross(v.w);
+  return {v.w.cross(n) + v.v.cross(f), v.w.cross(f)};
+}
+
+// Per-link work space of one ABA call.
+struct LinkWork {
+  CosSin e;
+  Motion v, c, pA, U;
+  ArtInertia IA;
+  double Dinv = 0.0, u = 0.0;
+};
+
+// Pass 1 of link k: velocity, c = v x vJ (vJ = axis_sign qd on axis AX),
+// rigid inertia and velocity-product bias force.
+template <int AX>
+void forwardVelocity(const dyn::LinkModel& l, double qd, const Motion& vp, LinkWork& w) {
+  using X = Axis<AX>;
+  const Vec3& r = l.joint_location;
+  w.v.w = X::toChild(w.e, vp.w);
+  w.v.v = X::toChild(w.e, vp.v - r.cross(vp.w));
+  const double wj = l.axis_sign * qd;
+  w.v.w[AX] += wj;
+  // v x [wJ; 0] with wJ = wj e_AX: (x x e_AX) = (0, x_K, -x_J) in (AX, J, K).
+  w.c.w[AX] = 0.0, w.c.w[X::J] = wj * w.v.w[X::K], w.c.w[X::K] = -wj * w.v.w[X::J];
+  w.c.v[AX] = 0.0, w.c.v[X::J] = wj * w.v.v[X::K], w.c.v[X::K] = -wj * w.v.v[X::J];
+  w.IA.setRigid(l.inertia);
+  w.pA = rigidBias(l.inertia, w.v);
+}
+
+// Pass 2 of link k: Ia = IA - U U^T / D, pa = pA + Ia c + U u / D, both
+// handed to the parent.
+template <int AX>
+void backwardInertia(const dyn::LinkModel& l, double tau, LinkWork& w, ArtInertia& IAp, Motion& pAp) {
+  using X = Axis<AX>;
+  ArtInertia& I = w.IA;
+  const double sg = l.axis_sign;
+  const Vec3 Ua(I.A[0][AX], I.A[1][AX], I.A[2][AX]);  // U = sg [Ua; Ub]
+  const Vec3 Ub(I.B[AX][0], I.B[AX][1], I.B[AX][2]);
+  w.U = {sg * Ua, sg * Ub};
+  w.Dinv = 1.0 / (I.A[AX][AX] + l.armature);
+  w.u = tau - sg * w.pA.w[AX];
+  const Vec3 Wa = w.Dinv * Ua, Wb = w.Dinv * Ub;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) {
+      I.A[i][k] -= Wa[i] * Ua[k];
+      I.B[i][k] -= Wa[i] * Ub[k];
+      I.D[i][k] -= Wb[i] * Ub[k];
+    }
+  Motion pa = I * w.c;
+  const double du = w.Dinv * w.u;
+  pa.w += w.pA.w + du * w.U.w;
+  pa.v += w.pA.v + du * w.U.v;
+  // Force child -> parent (X^T f): [E^T n + r x (E^T f); E^T f].
+  const Vec3 ff = X::toParent(w.e, pa.v);
+  pAp.w += X::toParent(w.e, pa.w) + l.joint_location.cross(ff);
+  pAp.v += ff;
+  addToParent<AX>(w.e, l.joint_location, I, IAp);
+}
+
+// Pass 3 of link k: acceleration and joint acceleration.
+template <int AX>
+double forwardAcceleration(const dyn::LinkModel& l, const Motion& ap, const LinkWork& w, Motion& a) {
+  using X = Axis<AX>;
+  a.w = X::toChild(w.e, ap.w) + w.c.w;
+  a.v = X::toChild(w.e, ap.v - l.joint_location.cross(ap.w)) + w.c.v;
+  const double qdd = w.Dinv * (w.u - w.U.w.dot(a.w) - w.U.v.dot(a.v));
+  a.w[AX] += l.axis_sign * qdd;
+  return qdd;
+}
+
 }  // namespace
 
 void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const Vec12& tau,
                      const Vec3 foot_force_world[4], dyn::VecV& vdot) {
-  Transform X[kNumLinks];
-  for (int k = 0; k < kNumLinks; ++k) X[k] = m.jointTransform(k, s.q[k]);
-  const Vec6 v0 = spatial::make6(s.omega_body, s.v_body);
+  LinkWork w[kNumLinks];
+  for (int k = 0; k < kNumLinks; ++k) {
+    const double th = -m.link(k).axis_sign * s.q[k];
+    w[k].e = {std::cos(th), std::sin(th)};
+  }
+  const Motion v0{s.omega_body, s.v_body};
+  // Dispatch on the joint axis (x for abad, y for hip and knee here, but
+  // read from the model).
+#define OMNILEAP_AXIS_DISPATCH(ax, call) \
+  switch (ax) {                          \
+    case 0: call(0); break;              \
+    case 1: call(1); break;              \
+    default: call(2); break;             \
+  }
 
-  // Pass 1: velocities, velocity-product accelerations c, bias forces pA.
-  Vec6 v[kNumLinks], c[kNumLinks], pA[kNumLinks];
-  Mat6 IA[kNumLinks];
+  // Pass 1: velocities, velocity-product accelerations, bias forces.
   for (int k = 0; k < kNumLinks; ++k) {
     const dyn::LinkModel& l = m.link(k);
-    const Vec6 vJ = m.motionSubspace(k) * s.qd[k];
-    v[k] = X[k].applyMotion(l.parent < 0 ? v0 : v[l.parent]) + vJ;
-    c[k] = spatial::crossMotion(v[k], vJ);
-    IA[k] = l.inertia_matrix;
-    pA[k] = spatial::crossForce(v[k], l.inertia * v[k]);
+    const Motion& vp = l.parent < 0 ? v0 : w[l.parent].v;
+#define OMNILEAP_CALL(AX) forwardVelocity<AX>(l, s.qd[k], vp, w[k])
+    OMNILEAP_AXIS_DISPATCH(l.axis_index, OMNILEAP_CALL)
+#undef OMNILEAP_CALL
   }
   if (foot_force_world != nullptr) {
     const Mat3 Rt_body = s.orientation.conjugate().toRotationMatrix();
     for (int leg = 0; leg < kNumLegs; ++leg) {
       // World force into knee-link coordinates: E_knee E_hip E_abad R_body^T f.
-      const int k = dyn::kneeLink(leg);
-      const Vec3 f = X[k].E * (X[k - 1].E * (X[k - 2].E * (Rt_body * foot_force_world[leg])));
-      pA[k] -= spatial::make6(m.footOffset(leg).cross(f), f);
+      Vec3 f = Rt_body * foot_force_world[leg];
+      for (int k = 3 * leg; k <= dyn::kneeLink(leg); ++k) {
+#define OMNILEAP_CALL(AX) f = Axis<AX>::toChild(w[k].e, f)
+        OMNILEAP_AXIS_DISPATCH(m.link(k).axis_index, OMNILEAP_CALL)
+#undef OMNILEAP_CALL
+      }
+      LinkWork& knee = w[dyn::kneeLink(leg)];
+      knee.pA.w -= m.footOffset(leg).cross(f);
+      knee.pA.v -= f;
     }
   }
-  Mat6 IA0 = m.baseInertiaMatrix();
-  Vec6 pA0 = spatial::crossForce(v0, m.baseInertia() * v0);
+  ArtInertia IA0;
+  IA0.setRigid(m.baseInertia());
+  Motion pA0 = rigidBias(m.baseInertia(), v0);
 
-  // Pass 2: articulated inertias, leaves to root.
-  Vec6 U[kNumLinks];
-  double Dinv[kNumLinks], u[kNumLinks];
+  // Pass 2: articulated inertias, leaves to root (parents have lower indices).
   for (int k = kNumLinks - 1; k >= 0; --k) {
     const dyn::LinkModel& l = m.link(k);
-    const int ax = l.axis_index;
-    const double sg = l.axis_sign;
-    U[k] = sg * IA[k].col(ax);
-    Dinv[k] = 1.0 / (sg * U[k][ax] + l.armature);
-    u[k] = tau[k] - sg * pA[k][ax];
-    const Mat6 Ia = IA[k] - Dinv[k] * U[k] * U[k].transpose();
-    const Vec6 pa = pA[k] + Ia * c[k] + (Dinv[k] * u[k]) * U[k];
-    if (l.parent < 0) {
-      IA0 += spatial::transformInertiaToParentAboutAxis(X[k], ax, Ia);
-      pA0 += X[k].transposeApplyForce(pa);
-    } else {
-      IA[l.parent] += spatial::transformInertiaToParentAboutAxis(X[k], ax, Ia);
-      pA[l.parent] += X[k].transposeApplyForce(pa);
-    }
+    ArtInertia& IAp = l.parent < 0 ? IA0 : w[l.parent].IA;
+    Motion& pAp = l.parent < 0 ? pA0 : w[l.parent].pA;
+#define OMNILEAP_CALL(AX) backwardInertia<AX>(l, tau[k], w[k], IAp, pAp)
+    OMNILEAP_AXIS_DISPATCH(l.axis_index, OMNILEAP_CALL)
+#undef OMNILEAP_CALL
   }
 
   // Pass 3: root acceleration, then joints root to leaves.
-  const Vec6 a0 = solveSpd6(IA0, -pA0);
-  Vec6 a[kNumLinks];
+  const Vec6 a0v = solveSpd6(IA0, -spatial::make6(pA0.w, pA0.v));
+  const Motion a0{a0v.head<3>(), a0v.tail<3>()};
+  Motion a[kNumLinks];
   for (int k = 0; k < kNumLinks; ++k) {
     const dyn::LinkModel& l = m.link(k);
-    a[k] = X[k].applyMotion(l.parent < 0 ? a0 : a[l.parent]) + c[k];
-    const double qdd = Dinv[k] * (u[k] - U[k].dot(a[k]));
-    a[k][l.axis_index] += l.axis_sign * qdd;
-    vdot[6 + k] = qdd;
+    const Motion& ap = l.parent < 0 ? a0 : a[l.parent];
+#define OMNILEAP_CALL(AX) vdot[6 + k] = forwardAcceleration<AX>(l, ap, w[k], a[k])
+    OMNILEAP_AXIS_DISPATCH(l.axis_index, OMNILEAP_CALL)
+#undef OMNILEAP_CALL
   }
-  vdot.head<6>() = a0 - m.gravityBaseAcceleration(s);
+#undef OMNILEAP_AXIS_DISPATCH
+  vdot.head<6>() = a0v - m.gravityBaseAcceleration(s);
 }
 
 void integrate(dyn::RobotState& s, const dyn::VecV& vdot, double dt) {
