@@ -40,6 +40,18 @@ inline double pdTorque(const JointCommand& c, double q, double qd) {
 // Steps 2 and 3: the torque the motor delivers at joint speed qd when asked
 // for tau_cmd (joint side).
 double motorOutputTorque(const ActuatorParams& a, double tau_cmd, double qd);
+// True when motorOutputTorque(a, tau_cmd, qd) == tau_cmd: inside the
+// firmware clamp and, with the voltage limit on, inside the battery voltage
+// and the motor torque limit. The set of such tau_cmd is an interval for a
+// fixed qd (every bound is on |linear function of tau_cmd|).
+inline bool motorPassesThrough(const ActuatorParams& a, double tau_cmd, double qd) {
+  if (!(tau_cmd >= -a.tau_max && tau_cmd <= a.tau_max)) return false;
+  if (!a.voltage_limit) return true;
+  const double tau_motor = tau_cmd / a.gear_ratio;
+  const double v_needed = tau_motor / (1.5 * a.motor_kt) * a.resistance + 2.0 * a.motor_kt * a.gear_ratio * qd;
+  return v_needed >= -a.battery_voltage && v_needed <= a.battery_voltage && tau_motor >= -a.motor_tau_max &&
+         tau_motor <= a.motor_tau_max;
+}
 // The largest |torque| available at joint speed qd in the direction `sign`
 // (+1 or -1), i.e. motorOutputTorque(a, sign * huge, qd).
 double availableTorque(const ActuatorParams& a, double sign, double qd);

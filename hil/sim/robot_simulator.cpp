@@ -160,9 +160,18 @@ void RobotSimulator::computeActuators(const ActuatorCommand& cmd, double h) {
     if (c.kp == 0.0 || qd == 0.0) {  // the sub-steps would all be equal
       tau_measured_[j] = motorOutputTorque(act_[j], pdTorque(c, q, qd), qd);
     } else {
-      double sum = 0.0;
-      for (int k = 0; k < ns; ++k) sum += motorOutputTorque(act_[j], pdTorque(c, q + qd * (k * dts), qd), qd);
-      tau_measured_[j] = sum / ns;
+      // The PD torque is linear in the sub-step index and the pass-through
+      // set of the motor is an interval: when the first and the last
+      // sub-step pass through unchanged, all do, and the mean of the
+      // arithmetic sequence is the mean of its ends (equal to rounding).
+      const double t0 = pdTorque(c, q, qd), t1 = pdTorque(c, q + qd * ((ns - 1) * dts), qd);
+      if (motorPassesThrough(act_[j], t0, qd) && motorPassesThrough(act_[j], t1, qd)) {
+        tau_measured_[j] = 0.5 * (t0 + t1);
+      } else {
+        double sum = 0.0;
+        for (int k = 0; k < ns; ++k) sum += motorOutputTorque(act_[j], pdTorque(c, q + qd * (k * dts), qd), qd);
+        tau_measured_[j] = sum / ns;
+      }
     }
     tau_applied_[j] = tau_measured_[j] + (cfg_.joint_friction ? jointFriction(act_[j], qd) : 0.0);
   }

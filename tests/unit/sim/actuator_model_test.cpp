@@ -89,3 +89,27 @@ TEST(Actuator, FrictionOpposesMotion) {
   // Odd function.
   EXPECT_DOUBLE_EQ(jointFriction(a, 0.37), -jointFriction(a, -0.37));
 }
+
+TEST(Actuator, PassThroughPredicateMatchesTheMotorModel) {
+  // motorPassesThrough is the simulator's shortcut test: it must say true
+  // exactly when the motor model returns the request unchanged, over the
+  // clamp, the voltage and the motor torque corners.
+  for (int j = 0; j < 3; ++j) {
+    for (bool vl : {true, false}) {
+      ActuatorParams a = actuatorParamsForJoint(j);
+      a.voltage_limit = vl;
+      int passed = 0, total = 0;
+      for (double qd = -45.0; qd <= 45.0; qd += 1.5) {
+        for (double tau = -40.0; tau <= 40.0; tau += 0.25) {
+          const bool p = motorPassesThrough(a, tau, qd);
+          EXPECT_EQ(p, motorOutputTorque(a, tau, qd) == tau) << "joint " << j << " tau " << tau << " qd " << qd;
+          passed += p;
+          ++total;
+        }
+      }
+      // Both outcomes occur (the grid spans the limits).
+      EXPECT_GT(passed, 0);
+      EXPECT_LT(passed, total);
+    }
+  }
+}

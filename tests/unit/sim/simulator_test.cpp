@@ -283,3 +283,55 @@ TEST(Simulator, StepNeverAllocates) {
   EXPECT_TRUE(d.joints.q.allFinite());
 }
 #endif
+
+TEST(Simulator, SensedTorqueIsTheMeanOverTheActuatorSubsteps) {
+  // One physics step from a known state: the motor output the sensors
+  // report must be the mean over actuator_substeps PD evaluations along
+  // q + qd t, each through the motor model, worked out here sub-step by
+  // sub-step. Gains and speeds span unsaturated joints, joints that
+  // saturate at some sub-steps only, and joints saturated throughout.
+  SimConfig cfg;
+  cfg.contacts_enabled = false;
+  RobotSimulator sim(cfg);
+  dyn::RobotState s = standingState(1.0);
+  ActuatorCommand cmd;
+  for (int j = 0; j < kNumJoints; ++j) {
+    s.qd[j] = -30.0 + 5.0 * j;
+    cmd.joint[j].q_ref = s.q[j] + 0.02 * (j % 5) - 0.04;
+    cmd.joint[j].qd_ref = 0.5 * (j % 3);
+    cmd.joint[j].kp = j == 6 ? 0.0 : 20.0 + 600.0 * (j % 4);
+    cmd.joint[j].kd = 0.5 + 0.1 * j;
+    cmd.joint[j].tau_ff = j % 2 ? 3.0 : -2.0;
+  }
+  // Joint 0 (abad, 17 N m) by hand: PD 1000 (0.02 - 20 t) = 20, 17.5, 15,
+  // 12.5 N m at the four sub-steps of 0.125 ms: the first two clamp.
+  s.qd[0] = 20.0;
+  cmd.joint[0] = JointCommand{};
+  cmd.joint[0].q_ref = s.q[0] + 0.02;
+  cmd.joint[0].kp = 1000.0;
+  sim.reset(s);
+  const double h = cfg.physics_dt;
+  sim.step(cmd, h);
+  const int ns = cfg.actuator_substeps;
+  ASSERT_GT(ns, 1);
+  int partly_saturated = 0, never_saturated = 0;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const ActuatorParams a = actuatorParamsForJoint(j);
+    double sum = 0.0;
+    int sat = 0;
+    for (int k = 0; k < ns; ++k) {
+      const double q = s.q[j] + s.qd[j] * (k * h / ns);
+      const double want = pdTorque(cmd.joint[j], q, s.qd[j]);
+      const double got = motorOutputTorque(a, want, s.qd[j]);
+      sat += got != want;
+      sum += got;
+    }
+    partly_saturated += sat > 0 && sat < ns;
+    never_saturated += sat == 0 && cmd.joint[j].kp != 0.0 && s.qd[j] != 0.0;
+    EXPECT_NEAR(sim.sensors().joints.tau[j], sum / ns, 1e-12 * (1.0 + std::abs(sum))) << "joint " << j;
+  }
+  // Both cases of the simulator's shortcut occur: all sub-steps inside the
+  // motor's pass-through interval, and some outside.
+  EXPECT_GT(partly_saturated, 0);
+  EXPECT_GT(never_saturated, 0);
+}
