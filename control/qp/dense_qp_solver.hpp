@@ -20,11 +20,76 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "control/qp/dense_qp.hpp"
 
 namespace omnileap::qp {
+
+// Plain loops instead of Eigen reductions: GCC 12 warns (-Werror) inside its
+// AVX-512 intrinsics when Eigen's wide reductions are inlined.
+namespace detail {
+// Compile-time loop: f(std::integral_constant<int, I>) for I = B .. E-1, fully
+// unrolled so that every index (and every block range below) is a constant.
+template <int B, int E, typename F>
+__attribute__((always_inline)) inline void staticFor(F&& f) {
+  if constexpr (B < E) {
+    f(std::integral_constant<int, B>{});
+    staticFor<B + 1, E>(f);
+  }
+}
+// Four doubles in one vector register (GCC/Clang vector extension).
+typedef double V4 __attribute__((vector_size(32)));
+// Rows 4b .. 4b+3 of a column of length N; rows past N read as 0 / not written.
+template <int N, int B>
+__attribute__((always_inline)) inline V4 loadBlock(const double* col) {
+  V4 v = {};
+  if constexpr (4 * B + 4 <= N) {
+    std::memcpy(&v, col + 4 * B, sizeof v);
+  } else {
+    for (int r = 0; r < N - 4 * B; ++r) v[r] = col[4 * B + r];
+  }
+  return v;
+}
+template <int N, int B>
+__attribute__((always_inline)) inline void storeBlock(const V4& v, double* col) {
+  if constexpr (4 * B + 4 <= N) {
+    std::memcpy(col + 4 * B, &v, sizeof v);
+  } else {
+    for (int r = 0; r < N - 4 * B; ++r) col[4 * B + r] = v[r];
+  }
+}
+// Lane-wise helpers on V4 (vector ?: and bit operations of the extension).
+typedef long long I4 __attribute__((vector_size(32)));
+__attribute__((always_inline)) inline V4 absV(V4 v) {
+  const I4 mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  return (V4)((I4)v & mask);
+}
+template <int B>
+__attribute__((always_inline)) inline I4 laneIndex() {
+  return I4{4 * B, 4 * B + 1, 4 * B + 2, 4 * B + 3};
+}
+__attribute__((always_inline)) inline V4 splat(double a) { return V4{a, a, a, a}; }
+__attribute__((always_inline)) inline bool allLanes(I4 m) { return (m[0] & m[1] & m[2] & m[3]) != 0; }
+__attribute__((always_inline)) inline bool anyLane(I4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+__attribute__((always_inline)) inline double hmax(V4 v) {
+  const double a = v[0] > v[1] ? v[0] : v[1], b = v[2] > v[3] ? v[2] : v[3];
+  return a > b ? a : b;
+}
+// |v|_inf of an N-vector, in blocks.
+template <int N>
+__attribute__((always_inline)) inline double maxAbsBlocks(const double* v) {
+  constexpr int NB = (N + 3) / 4;
+  V4 m = {};
+  staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+    const V4 a = absV(loadBlock<N, decltype(bc)::value>(v));
+    m = a > m ? a : m;
+  });
+  return hmax(m);
+}
+}  // namespace detail
 
 template <int N, int M>
 class DenseQpSolver {
@@ -58,9 +123,13 @@ class DenseQpSolver {
   static constexpr int kM = M > 0 ? M : 1;  // arrays of size zero are not C++
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
-  QpStatus checkInput(const QpProblem<N, M>& p);  // also fills l1_, inv_l1_, row states
+  QpStatus checkInput(const QpProblem<N, M>& p);  // also fills the per-row blocks and row states
   // L, then J = L^-T and the unconstrained optimum x = -H^-1 g.
   bool factor(const MatN& H, const VecN& g, VecN& x);
+  bool factorUnrolled(const MatN& H, const VecN& g, VecN& x, double tol);
+  // Sizes up to this are factored by fully unrolled code (compile time grows
+  // as N^3; above it, plain loops).
+  static constexpr int kUnrollMax = 24;
   void addActive(int row, int8_t side, VecN& d, double d2sq, const VecN& z);
   void dropActive(int k);
   // One add attempt of row i on `side`: partial steps drop rows until the row
@@ -72,8 +141,9 @@ class DenseQpSolver {
   void finish(const QpProblem<N, M>& p, const VecN& x, QpStatus st, QpSolution<N, M>& s);
   void setState(int i, int8_t st) {
     row_state_[i] = st;
-    weight_(i) = st == 0 ? inv_l1_(i) : 0.0;
+    wb_[i / 4][i % 4] = st == 0 ? inv_l1b_[i / 4][i % 4] : 0.0;
   }
+  double l1(int i) const { return l1b_[i / 4][i % 4]; }
 
   MatN L_, J_, R_;
   // Active set, in order of R's columns.
@@ -84,56 +154,87 @@ class DenseQpSolver {
   // Rows: state (0 free, +1 active at lb, -1 active at ub, 2 equality active,
   // 3 redundant equality, 4 skipped until x moves) and |a_i|_1.
   int8_t row_state_[kM];
-  VecM l1_, inv_l1_, ax_, score_;
-  VecM lb_eff_, ub_eff_;
-  VecM weight_;  // 1/|a_i|_1 for rows in state 0, else 0 (masks the scores)
+  int n_skipped_ = 0;  // rows in state 4
+  // Per-row numbers in blocks of 4 rows (padding rows: l1 0, bounds +-1e300,
+  // weight 0, so they never score): |a_i|_1, 1/|a_i|_1 (1 for a zero row),
+  // the bounds moved out by the bound part of the feasibility tolerance and
+  // clamped to +-1e300 (so no inf - inf), the score weight (1/|a_i|_1 for
+  // rows in state 0, else 0).
+  static constexpr int MB = (kM + 3) / 4;
+  detail::V4 l1b_[MB], inv_l1b_[MB], lbe_[MB], ube_[MB], wb_[MB];
   int iter_ = 0;
   int max_iter_ = 3 * (N + M);
 };
 
-// Plain loops instead of Eigen reductions: GCC 12 warns (-Werror) inside its
-// AVX-512 intrinsics when Eigen's wide reductions are inlined.
-namespace detail {
-template <typename V>
-inline double maxAbs(const V& v) {
-  double m = 0;
-  for (int i = 0; i < int(v.size()); ++i) {
-    const double a = std::fabs(v(i));
-    m = a > m ? a : m;
-  }
-  return m;
-}
-}  // namespace detail
 
 template <int N, int M>
 QpStatus DenseQpSolver<N, M>::checkInput(const QpProblem<N, M>& p) {
+  using detail::I4;
+  using detail::V4;
   // NaN or Inf anywhere makes 0 * value NaN (and |A| row sums non-finite):
-  // accumulate column-wise (vector operations, no reduction), test the sums.
-  VecN acc_n = 0.0 * p.g;
-  for (int j = 0; j < N; ++j) acc_n += 0.0 * p.H.col(j);
-  l1_.setZero();
-  for (int j = 0; j < N; ++j) l1_ += p.A.col(j).cwiseAbs();
-  bool finite = true;
-  for (int j = 0; j < N; ++j) finite = finite && acc_n(j) == 0.0;
-  for (int i = 0; i < M; ++i) finite = finite && l1_(i) < kInf;  // false for NaN too
-  if (!finite) return QpStatus::kBadInput;
-  bool ordered = true, impossible = false;
-  for (int i = 0; i < M; ++i) {
-    const double lo = p.lb(i), hi = p.ub(i);
-    ordered = ordered && lo <= hi;  // false for NaN or lb > ub
-    impossible = impossible || lo == kInf || hi == -kInf;
-    row_state_[i] = 0;
+  // accumulate in blocks (vector operations, no reduction), test the sums.
+  constexpr int NB = (N + 3) / 4;
+  V4 acc[NB] = {};
+  detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+    acc[decltype(bc)::value] = 0.0 * detail::loadBlock<N, decltype(bc)::value>(p.g.data());
+  });
+  for (int j = 0; j < N; ++j) {
+    detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      acc[b] += 0.0 * detail::loadBlock<N, b>(p.H.data() + N * j);
+    });
   }
-  if (!ordered) return QpStatus::kBadInput;
-  for (int i = 0; i < M; ++i) {
-    inv_l1_(i) = l1_(i) > 0.0 ? 1.0 / l1_(i) : 1.0;
+  I4 finite = acc[0] == 0.0;
+  detail::staticFor<1, NB>([&](auto bc) __attribute__((always_inline)) {
+    finite &= acc[decltype(bc)::value] == 0.0;
+  });
+  V4 l1s[MB] = {};  // local: stays in registers
+  if constexpr (M > 0) {
+    for (int j = 0; j < N; ++j) {
+      const double* col = p.A.data() + M * j;
+      detail::staticFor<0, MB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int b = decltype(bc)::value;
+        l1s[b] += detail::absV(detail::loadBlock<M, b>(col));
+      });
+    }
+  }
+  I4 ordered = finite, impossible = {};
+  const V4 inf = detail::splat(kInf), big = detail::splat(1e300);
+  detail::staticFor<0, MB>([&](auto bc) __attribute__((always_inline)) {
+    constexpr int b = decltype(bc)::value;
+    // Padding rows (past M) get lb = -1e300, ub = 1e300: never violated.
+    V4 lo = -big, hi = big;
+    if constexpr (M > 0) {
+      lo = detail::loadBlock<M, b>(p.lb.data());
+      hi = detail::loadBlock<M, b>(p.ub.data());
+      if constexpr (4 * b + 4 > M) {
+        for (int r = M - 4 * b; r < 4; ++r) { lo[r] = -1e300; hi[r] = 1e300; }
+      }
+    }
+    l1b_[b] = l1s[b];
+    finite &= l1s[b] < inf;  // false for NaN too
+    ordered &= lo <= hi;      // false for NaN or lb > ub
+    impossible |= (lo == inf) | (hi == -inf);
+    const V4 l1 = l1s[b];
+    inv_l1b_[b] = l1 > 0.0 ? 1.0 / (l1 > 0.0 ? l1 : 1.0) : 1.0;
     // Bounds moved out by the bound part of the feasibility tolerance.
-    const double lo = p.lb(i) - kFeasTol * std::fabs(p.lb(i)), hi = p.ub(i) + kFeasTol * std::fabs(p.ub(i));
-    lb_eff_(i) = lo > -1e300 ? lo : -1e300;
-    ub_eff_(i) = hi < 1e300 ? hi : 1e300;
-  }
-  weight_ = inv_l1_;
-  return impossible ? QpStatus::kInfeasible : QpStatus::kOptimal;
+    const V4 lo_e = lo - kFeasTol * detail::absV(lo), hi_e = hi + kFeasTol * detail::absV(hi);
+    lbe_[b] = lo_e > -big ? lo_e : -big;
+    ube_[b] = hi_e < big ? hi_e : big;
+    // Padding rows never score.
+    if constexpr (4 * b + 4 > M) {
+      V4 w = inv_l1b_[b];
+      for (int r = M - 4 * b; r < 4; ++r) w[r] = 0.0;
+      wb_[b] = w;
+    } else {
+      wb_[b] = inv_l1b_[b];
+    }
+  });
+  std::memset(row_state_, 0, sizeof row_state_);
+  n_skipped_ = 0;
+  if (!detail::allLanes(finite)) return QpStatus::kBadInput;
+  if (!detail::allLanes(ordered)) return QpStatus::kBadInput;
+  return detail::anyLane(impossible) ? QpStatus::kInfeasible : QpStatus::kOptimal;
 }
 
 template <int N, int M>
@@ -141,34 +242,121 @@ bool DenseQpSolver<N, M>::factor(const MatN& H, const VecN& g, VecN& x) {
   double max_diag = 0;
   for (int j = 0; j < N; ++j) max_diag = H(j, j) > max_diag ? H(j, j) : max_diag;
   const double tol = kPdTol * max_diag;
-  // Left-looking Cholesky on whole columns, accumulated in a local column:
-  // entries above the diagonal of L_ are garbage and never read; entries
-  // i >= j are exact.
-  double inv_diag[N];
-  for (int j = 0; j < N; ++j) {
-    VecN c = H.col(j);
-    for (int k = 0; k < j; ++k) c -= L_(j, k) * L_.col(k);
-    const double d = c(j);
-    if (!(d > tol)) return false;
-    inv_diag[j] = 1.0 / std::sqrt(d);
-    L_.col(j) = c * inv_diag[j];
-  }
-  // J = L^-T: column i of J is row i of L^-1, from L X = I row by row; the
-  // same recurrence gives y = L^-1 g = J'g, and x = -J y = -H^-1 g.
-  double y[N];
-  x.setZero();
-  for (int i = 0; i < N; ++i) {
-    VecN c = VecN::Unit(i);
-    double yi = g(i);
-    for (int k = 0; k < i; ++k) {
-      const double lik = L_(i, k);
-      c -= lik * J_.col(k);
-      yi -= lik * y[k];
+  if constexpr (N <= kUnrollMax) {
+    return factorUnrolled(H, g, x, tol);
+  } else {
+    // Left-looking Cholesky on whole columns, accumulated in a local column:
+    // entries above the diagonal of L_ are garbage and never read; entries
+    // i >= j are exact.
+    double inv_diag[N];
+    for (int j = 0; j < N; ++j) {
+      VecN c = H.col(j);
+      for (int k = 0; k < j; ++k) c -= L_(j, k) * L_.col(k);
+      const double d = c(j);
+      if (!(d > tol)) return false;
+      inv_diag[j] = 1.0 / std::sqrt(d);
+      L_.col(j) = c * inv_diag[j];
     }
-    J_.col(i) = c * inv_diag[i];
-    y[i] = yi * inv_diag[i];
-    x -= y[i] * J_.col(i);
+    // J = L^-T: column i of J is row i of L^-1, from L X = I row by row; the
+    // same recurrence gives y = L^-1 g = J'g, and x = -J y = -H^-1 g.
+    double y[N];
+    x.setZero();
+    for (int i = 0; i < N; ++i) {
+      VecN c = VecN::Unit(i);
+      double yi = g(i);
+      for (int k = 0; k < i; ++k) {
+        const double lik = L_(i, k);
+        c -= lik * J_.col(k);
+        yi -= lik * y[k];
+      }
+      J_.col(i) = c * inv_diag[i];
+      y[i] = yi * inv_diag[i];
+      x -= y[i] * J_.col(i);
+    }
+    return true;
   }
+}
+
+// The same factorisation with every loop unrolled at compile time and the
+// triangular zeros skipped in blocks of 4 rows: column k of L is needed only
+// from row k on (blocks k/4 ..), column k of J = L^-T is zero below row k
+// (blocks .. k/4). Blocks are GCC vector types (4 doubles: one AVX register),
+// not Eigen segments, which GCC does not inline at -O2 in this many copies.
+template <int N, int M>
+bool DenseQpSolver<N, M>::factorUnrolled(const MatN& H, const VecN& g, VecN& x, double tol) {
+  using detail::V4;
+  constexpr int NB = (N + 3) / 4;
+  V4 L[N][NB], J[N][NB];  // column k, block b (rows 4b .. 4b+3); padding rows 0
+  double inv_diag[N];
+  bool ok = true;
+  detail::staticFor<0, N>([&](auto jc) __attribute__((always_inline)) {
+    constexpr int j = decltype(jc)::value;
+    constexpr int b0 = j / 4;
+    V4 c[NB];
+    detail::staticFor<b0, NB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      c[b] = detail::loadBlock<N, b>(H.data() + N * j);
+    });
+    detail::staticFor<0, j>([&](auto kc) __attribute__((always_inline)) {
+      constexpr int k = decltype(kc)::value;
+      const double ljk = L[k][j / 4][j % 4];
+      detail::staticFor<b0, NB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int b = decltype(bc)::value;
+        c[b] -= ljk * L[k][b];
+      });
+    });
+    const double d = c[b0][j % 4];
+    ok = ok && d > tol;
+    const double inv = d > tol ? 1.0 / std::sqrt(d) : 0.0;
+    inv_diag[j] = inv;
+    detail::staticFor<b0, NB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      L[j][b] = c[b] * inv;
+    });
+  });
+  if (!ok) return false;
+  // J = L^-T column by column (row i of L^-1), y = L^-1 g, x = -J y.
+  double y[N];
+  V4 xb[NB] = {};
+  detail::staticFor<0, N>([&](auto ic) __attribute__((always_inline)) {
+    constexpr int i = decltype(ic)::value;
+    constexpr int b1 = i / 4 + 1;  // blocks 0 .. b1-1 hold rows 0 .. i
+    V4 c[NB] = {};
+    c[i / 4][i % 4] = 1.0;
+    double yi = g(i);
+    detail::staticFor<0, i>([&](auto kc) __attribute__((always_inline)) {
+      constexpr int k = decltype(kc)::value;
+      const double lik = L[k][i / 4][i % 4];
+      yi -= lik * y[k];
+      detail::staticFor<0, k / 4 + 1>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int b = decltype(bc)::value;
+        c[b] -= lik * J[k][b];
+      });
+    });
+    const double inv = inv_diag[i];
+    const double yv = yi * inv;
+    y[i] = yv;
+    detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      if constexpr (b < b1) {
+        J[i][b] = c[b] * inv;
+        xb[b] -= yv * J[i][b];
+      } else {
+        J[i][b] = V4{};
+      }
+    });
+  });
+  detail::staticFor<0, N>([&](auto ic) __attribute__((always_inline)) {
+    constexpr int i = decltype(ic)::value;
+    detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      detail::storeBlock<N, b>(J[i][b], J_.data() + N * i);
+    });
+  });
+  detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+    constexpr int b = decltype(bc)::value;
+    detail::storeBlock<N, b>(xb[b], x.data());
+  });
   return true;
 }
 
@@ -176,14 +364,49 @@ template <int N, int M>
 void DenseQpSolver<N, M>::addActive(int row, int8_t side, VecN& d, double d2sq, const VecN& z) {
   // Householder reflection P = I - beta v v' with v = d2 + alpha e_q maps
   // d2 = J2'n onto -alpha e_q; J2 <- J2 P. J2 v = z + alpha J(:, q).
+  using detail::V4;
+  constexpr int NB = (N + 3) / 4;
   const double nrm = std::sqrt(d2sq);
   const double alpha = d(q_) >= 0.0 ? nrm : -nrm;
   const double beta = 1.0 / (nrm * (nrm + std::fabs(d(q_))));
-  const VecN w = z + alpha * J_.col(q_);
-  J_.col(q_) -= (beta * (d(q_) + alpha)) * w;
-  for (int j = q_ + 1; j < N; ++j) J_.col(j) -= (beta * d(j)) * w;
-  for (int k = 0; k < q_; ++k) R_(k, q_) = d(k);
-  R_(q_, q_) = -alpha;
+  V4 w[NB];
+  {
+    const V4 a = detail::splat(alpha);
+    const double* jq = J_.data() + N * q_;
+    detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      w[b] = detail::loadBlock<N, b>(z.data()) + a * detail::loadBlock<N, b>(jq);
+    });
+  }
+  {
+    const V4 c = detail::splat(beta * (d(q_) + alpha));
+    double* col = J_.data() + N * q_;
+    detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      detail::storeBlock<N, b>(detail::loadBlock<N, b>(col) - c * w[b], col);
+    });
+  }
+  for (int j = q_ + 1; j < N; ++j) {
+    const V4 c = detail::splat(beta * d(j));
+    double* col = J_.data() + N * j;
+    detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      detail::storeBlock<N, b>(detail::loadBlock<N, b>(col) - c * w[b], col);
+    });
+  }
+  // Column q of R: d(0 .. q-1), -alpha, then exact zeros (the back
+  // substitution in addRow relies on the zeros below the diagonal).
+  {
+    double* rq = R_.data() + N * q_;
+    const long long qq = q_;
+    detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      const detail::I4 idx = detail::laneIndex<b>();
+      const V4 db = (V4)((detail::I4)detail::loadBlock<N, b>(d.data()) & (idx < qq));
+      const V4 dq = (V4)((detail::I4)detail::splat(-alpha) & (idx == qq));
+      detail::storeBlock<N, b>(db + dq, rq);
+    });
+  }
   act_row_[q_] = row;
   act_side_[q_] = side;
   ++q_;
@@ -196,7 +419,7 @@ void DenseQpSolver<N, M>::dropActive(int l) {
     act_row_[k] = act_row_[k + 1];
     act_side_[k] = act_side_[k + 1];
     u_[k] = u_[k + 1];
-    for (int i = 0; i <= k + 1; ++i) R_(i, k) = R_(i, k + 1);
+    R_.col(k) = R_.col(k + 1);  // whole column: keeps the zeros below row k + 1
   }
   // R(0..q-1, 0..q-2) is now upper Hessenberg from column l on: Givens
   // rotations on rows k, k+1 of R and columns k, k+1 of J restore it.
@@ -223,39 +446,76 @@ template <int N, int M>
 int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, VecN& x) {
   // Normal n = sgn a_i, constraint n'x >= sgn b.
   const double sgn = side < 0 ? -1.0 : 1.0;
-  const double b = side < 0 ? p.ub(i) : p.lb(i);
-  const double bn = sgn * b;
+  const double bnd = side < 0 ? p.ub(i) : p.lb(i);
+  const double bn = sgn * bnd;
   const bool equality = side == 0;
-  // The row's nonzeros (rows have 1-3 in the VMC QP), found once.
-  int nz_col[N];
-  double nz_val[N];
-  int nnz = 0;
-  for (int k = 0; k < N; ++k) {
-    const double a = p.A(i, k);
-    nz_col[nnz] = k;
-    nz_val[nnz] = sgn * a;
-    nnz += a != 0.0 ? 1 : 0;
-  }
+  // The normal n in blocks of 4 (a dense gather of row i: cheaper, with
+  // AVX, than finding the row's nonzeros).
+  using detail::V4;
+  constexpr int NB = (N + 3) / 4;
+  V4 nb[NB];
+  detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+    constexpr int b = decltype(bc)::value;
+    V4 v = {};
+    detail::staticFor<0, (4 * b + 4 <= N ? 4 : N - 4 * b)>([&](auto lc) __attribute__((always_inline)) {
+      constexpr int l = decltype(lc)::value;
+      v[l] = p.A(i, 4 * b + l);
+    });
+    nb[b] = sgn * v;
+  });
   double u_new = 0;
-  VecN d = VecN::Zero(), z = VecN::Zero();
-  double r[N] = {};
+  VecN d, z;
+  double r[N];
   bool first = true;
   for (;;) {
-    // d = J'n over the nonzeros of n; slack of the row at x.
-    d.setZero();
-    double nx = 0;
-    for (int t = 0; t < nnz; ++t) {
-      d += nz_val[t] * J_.row(nz_col[t]).transpose();
-      nx += nz_val[t] * x(nz_col[t]);
+    // d = J'n (one dot product per column of J); slack of the row at x.
+    detail::staticFor<0, N>([&](auto jc) __attribute__((always_inline)) {
+      constexpr int j = decltype(jc)::value;
+      const double* col = J_.data() + N * j;
+      V4 acc = nb[0] * detail::loadBlock<N, 0>(col);
+      detail::staticFor<1, NB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int b = decltype(bc)::value;
+        acc += nb[b] * detail::loadBlock<N, b>(col);
+      });
+      d(j) = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    });
+    double nx;
+    {
+      V4 acc = nb[0] * detail::loadBlock<N, 0>(x.data());
+      detail::staticFor<1, NB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int b = decltype(bc)::value;
+        acc += nb[b] * detail::loadBlock<N, b>(x.data());
+      });
+      nx = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     }
     const double slack = nx - bn;  // < 0: violated
-    // Primal direction z = J2 d2 and its curvature n'z = |d2|^2.
-    double d2sq = 0, d1sq = 0;
-    for (int j = 0; j < q_; ++j) d1sq += d(j) * d(j);
-    z.setZero();
-    for (int j = q_; j < N; ++j) {
-      d2sq += d(j) * d(j);
-      z += d(j) * J_.col(j);
+    // Primal direction z = J2 d2 and its curvature n'z = |d2|^2; d1 = the
+    // first q entries of d, d2 the rest (lanes split by a mask).
+    double d2sq, d1sq;
+    {
+      V4 s1 = {}, s2 = {};
+      detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int kb = decltype(bc)::value;
+        const V4 db = detail::loadBlock<N, kb>(d.data());
+        const detail::I4 in2 = detail::laneIndex<kb>() >= (long long)(q_);
+        const V4 d2b = (V4)((detail::I4)db & in2), d1b = db - d2b;
+        s1 += d1b * d1b;
+        s2 += d2b * d2b;
+      });
+      d1sq = (s1[0] + s1[1]) + (s1[2] + s1[3]);
+      d2sq = (s2[0] + s2[1]) + (s2[2] + s2[3]);
+      V4 zb[NB] = {};
+      for (int j = q_; j < N; ++j) {
+        const V4 dj = detail::splat(d(j));
+        const double* col = J_.data() + N * j;
+        detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+          constexpr int kb = decltype(bc)::value;
+          zb[kb] += dj * detail::loadBlock<N, kb>(col);
+        });
+      }
+      detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+        detail::storeBlock<N, decltype(bc)::value>(zb[decltype(bc)::value], z.data());
+      });
     }
     const bool dependent = d2sq <= kDepTol * kDepTol * (d1sq + d2sq);
     if (dependent && first && !equality) {
@@ -263,21 +523,40 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
       // degenerate vertex): skip the row until x moves instead of trading
       // multipliers or declaring the problem infeasible. Only before any
       // partial step: later, the row carries a multiplier.
-      const double tol = kSkipTol * (l1_(i) * detail::maxAbs(x) + std::fabs(b));
-      if (-slack <= tol) { setState(i, 4); return 3; }
+      const double tol = kSkipTol * (l1(i) * detail::maxAbsBlocks<N>(x.data()) + std::fabs(bnd));
+      if (-slack <= tol) { setState(i, 4); ++n_skipped_; return 3; }
     }
     first = false;
     if (equality && dependent) {
       // A row in the span of the active equalities: redundant or contradictory.
-      const double tol = kFeasTol * (l1_(i) * detail::maxAbs(x) + std::fabs(b));
+      const double tol = kFeasTol * (l1(i) * detail::maxAbsBlocks<N>(x.data()) + std::fabs(bnd));
       if (std::fabs(slack) <= tol) { setState(i, 3); return 0; }
       return 1;
     }
-    // Dual direction r = R^-1 d1 (back substitution).
-    for (int k = q_ - 1; k >= 0; --k) {
-      double v = d(k);
-      for (int c = k + 1; c < q_; ++c) v -= R_(k, c) * r[c];
-      r[k] = v / R_(k, k);
+    // Dual direction r = R^-1 d1: back substitution by columns (column k of
+    // R is exactly zero below row k, so a whole-column update leaves the
+    // finished entries r(k+1 ..) unchanged; r(k) is set after it).
+    {
+      V4 rb[NB];
+      const long long qq = q_;
+      detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int kb = decltype(bc)::value;
+        rb[kb] = (V4)((detail::I4)detail::loadBlock<N, kb>(d.data()) & (detail::laneIndex<kb>() < qq));
+      });
+      for (int k = q_ - 1; k >= 0; --k) {
+        const double rk = rb[k / 4][k % 4] / R_(k, k);
+        const V4 rv = detail::splat(rk);
+        const double* col = R_.data() + N * k;
+        detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+          constexpr int kb = decltype(bc)::value;
+          rb[kb] -= rv * detail::loadBlock<N, kb>(col);
+        });
+        rb[k / 4][k % 4] = rk;
+      }
+      detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int kb = decltype(bc)::value;
+        detail::storeBlock<N, kb>(rb[kb], r);
+      });
     }
     // Partial step: largest step keeping active inequality multipliers >= 0.
     double t1 = kInf;
@@ -308,29 +587,43 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
 
 template <int N, int M>
 int DenseQpSolver<N, M>::mostViolated(const QpProblem<N, M>& p, const VecN& x, int8_t& side) {
-  // Whole-vector arithmetic (vectorised, no branches): a row's score is its
-  // violation beyond the tolerance kFeasTol (|a|_1 |x|_inf + |b|), divided
-  // by |a|_1 so that scaled copies of a row rank alike; 0 when satisfied or
-  // not free. Infinite bounds give -inf - inf = -inf, never NaN.
-  ax_.setZero();
-  for (int j = 0; j < N; ++j) ax_ += x(j) * p.A.col(j);
-  // pos(v) = v + |v| (twice the positive part) instead of max(v, 0): Eigen's
-  // max() trips a GCC 12 AVX-512 false warning. Infinite bounds were
-  // replaced by +-1e300 in lb_eff_/ub_eff_, so v is never -inf + inf.
-  const auto t = (kFeasTol * detail::maxAbs(x)) * l1_.array();
-  const auto lo = lb_eff_.array() - ax_.array() - t;
-  const auto hi = ax_.array() - ub_eff_.array() - t;
-  score_ = ((lo + lo.abs()) + (hi + hi.abs())) * weight_.array();
-  int best = -1;
-  double best_v = 0;
-  for (int i = 0; i < M; ++i) {
-    if (score_(i) > best_v) {
-      best_v = score_(i);
-      best = i;
+  using detail::V4;
+  if constexpr (M == 0) {
+    return -1;
+  } else {
+    // Block arithmetic (vectorised, no branches): a row's score is its
+    // violation beyond the tolerance kFeasTol (|a|_1 |x|_inf + |b|), divided
+    // by |a|_1 so that scaled copies of a row rank alike; 0 when satisfied or
+    // not free. pos(v) = v + |v| is twice the positive part.
+    V4 ax[MB] = {};  // local: stays in registers
+    for (int j = 0; j < N; ++j) {
+      const V4 xj = detail::splat(x(j));
+      const double* col = p.A.data() + M * j;
+      detail::staticFor<0, MB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int b = decltype(bc)::value;
+        ax[b] += xj * detail::loadBlock<M, b>(col);
+      });
     }
+    const double tx = kFeasTol * detail::maxAbsBlocks<N>(x.data());
+    double score[4 * MB];
+    V4 vmax = {};
+    detail::staticFor<0, MB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      const V4 t = tx * l1b_[b];
+      const V4 lo = lbe_[b] - ax[b] - t;
+      const V4 hi = ax[b] - ube_[b] - t;
+      const V4 sc = ((lo + detail::absV(lo)) + (hi + detail::absV(hi))) * wb_[b];
+      std::memcpy(score + 4 * b, &sc, sizeof sc);
+      vmax = sc > vmax ? sc : vmax;
+    });
+    const double best_v = detail::hmax(vmax);
+    if (!(best_v > 0.0)) return -1;
+    // The first row with the largest score (padding rows score 0).
+    int best = 0;
+    while (score[best] != best_v) ++best;
+    side = ax[best / 4][best % 4] < p.lb(best) ? int8_t(1) : int8_t(-1);
+    return best;
   }
-  if (best >= 0) side = ax_(best) < p.lb(best) ? int8_t(1) : int8_t(-1);
-  return best;
 }
 
 template <int N, int M>
@@ -385,8 +678,11 @@ QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& 
     const int rc = addRow(p, best, side, x);
     if (rc == 3) continue;
     if (rc == 0) {
-      for (int i = 0; i < M; ++i)
-        if (row_state_[i] == 4) setState(i, 0);
+      if (n_skipped_ > 0) {
+        for (int i = 0; i < M; ++i)
+          if (row_state_[i] == 4) setState(i, 0);
+        n_skipped_ = 0;
+      }
     } else {
       finish(p, x, rc == 1 ? QpStatus::kInfeasible : QpStatus::kIterationLimit, s);
       return s.status;

@@ -2,6 +2,7 @@
 // (build/bench/vmc_iid.txt, made by tests/bench/qp/rules.mk):
 //   qp_solve       cold solve of one instance, including the copy from the
 //                  file's dense row-major arrays into QpProblem<12, 20>
+//   qp_convert     the copy alone (callgrind figure only)
 //   qp_solve_traj  (build/bench/vmc_traj.txt) the same cold solve on the
 //                  smooth trajectory file (no warm start yet)
 // and the largest force difference to the slow long-double reference solver.
@@ -84,6 +85,11 @@ int main(int argc, char** argv) {
     convert(iid[i % iid.size()].data(), p);
     solver.solve(p, s);
     bench::doNotOptimize(s.x);
+  });
+  // The conversion alone, to tell the solver's share of qp_solve.
+  run.instrStage("qp_convert", [&](size_t i) {
+    convert(iid[i % iid.size()].data(), p);
+    bench::doNotOptimize(p);
   });
   if (!traj.empty()) {
     run.instrStage("qp_solve_traj", [&](size_t i) {
