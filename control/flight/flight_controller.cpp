@@ -13,15 +13,39 @@ Vec12 standingPosture() {
   return q;
 }
 
-LandingPosture landingPosture(const Vec3& v_body) {
+Vec3 raibertShift(const Vec3& v) {
   const auto& F = config::kFlight;
-  LandingPosture out;
   Vec3 shift = Vec3::Zero();
-  if (v_body.allFinite()) {
-    shift.head<2>() = F.raibert_gain * v_body.head<2>();
+  if (v.allFinite()) {
+    shift.head<2>() = F.raibert_gain * v.head<2>();
     const double n = shift.norm();
     if (n > F.max_placement_shift) shift *= F.max_placement_shift / n;
   }
+  return shift;
+}
+
+LandingPosture levelLandingPosture(const Mat3& R, double yaw, const Vec3& shift_world) {
+  const auto& F = config::kFlight;
+  LandingPosture out;
+  const Mat3 Rz = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  Vec3 shift = Vec3::Zero();
+  if (shift_world.allFinite()) shift.head<2>() = shift_world.head<2>();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const kin::LegParams lp = kin::legParams(leg);
+    const Vec3 foot(lp.abad_location.x(), lp.abad_location.y() + lp.side * (lp.l1 + F.foot_width_extra),
+                    -F.landing_height);
+    out.foot_body[leg] = R.transpose() * (Rz * foot + shift);
+    Vec3 q;
+    if (kin::inverseKinematics(leg, out.foot_body[leg], q) != kin::IkStatus::kOk) out.reachable = false;
+    out.q.segment<3>(3 * leg) = q;
+  }
+  return out;
+}
+
+LandingPosture landingPosture(const Vec3& v_body) {
+  const auto& F = config::kFlight;
+  LandingPosture out;
+  const Vec3 shift = raibertShift(v_body);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const kin::LegParams lp = kin::legParams(leg);
     const Vec3 foot(lp.abad_location.x(), lp.abad_location.y() + lp.side * (lp.l1 + F.foot_width_extra),

@@ -20,6 +20,19 @@ struct LandingPosture {
 // v_body: take-off velocity expressed in the body frame.
 LandingPosture landingPosture(const Vec3& v_body);
 
+// The same feet, placed level: each foot under its hip in the gravity-aligned
+// frame of heading `yaw`, landing_height below the body origin, shifted by
+// shift_world (horizontal, world frame), then expressed in the body frame of
+// attitude R (world <- body). A body that pitches or rolls in flight thus
+// still puts its feet where the landing needs them: in the body frame, a
+// 0.13 rad nose-up pitch moves feet 0.27 m below the body 3.5 cm forward,
+// and the stance re-centring carries the body there.
+LandingPosture levelLandingPosture(const Mat3& R, double yaw, const Vec3& shift_world);
+
+// Raibert placement shift (horizontal, same frame as v): raibert_gain * v,
+// capped at max_placement_shift.
+Vec3 raibertShift(const Vec3& v);
+
 // The standing posture (config::kStandJoint on every leg).
 Vec12 standingPosture();
 

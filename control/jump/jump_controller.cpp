@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "control/jump/torque_limit.hpp"
 #include "control/kinematics/leg_kinematics.hpp"
 
 namespace omnileap::jump {
@@ -86,6 +87,13 @@ void JumpController::startPush(double t) {
   const est::EstimatedState& e = estimator_.state();
   status_.target = mapJumpCommand(pending_);
   status_.command_clamped = status_.target.clamped;
+  // Calibration on the built-in model (README "Deviations"): in a sideways
+  // push the far feet slide, the estimator's all-feet odometry reports the
+  // body slower than it is, and the VMC overshoots the take-off speed; the
+  // horizontal take-off state is requested smaller by 1 / (1 + k |u_y|).
+  const double c = 1.0 / (1.0 + config::kJump.lateral_slip_compensation * std::abs(std::sin(pending_.direction_rad)));
+  status_.target.dp.head<2>() *= c;
+  status_.target.v.head<2>() *= c;
   has_pending_ = false;
   yaw0_ = yawOf(e.R);
   const Mat3 Rz = rotZ(yaw0_);
@@ -101,6 +109,9 @@ void JumpController::startPush(double t) {
     enter(Phase::kStand, t);
     return;
   }
+  odometry_.reset(e.p, e.v, t);
+  status_.landing_goal = e.p + Rz * status_.target.landing;
+  status_.landing_goal.z() = 0.0;
   status_.jumps_started++;
   status_.t_push = t;
   enter(Phase::kPush, t);
@@ -208,6 +219,8 @@ bool JumpController::estimateStage(const SensorData& s) {
     return false;
   }
   estimator_.update(s, status_.scheduled_contact);
+  if (status_.phase == Phase::kPush || status_.phase == Phase::kFlight)
+    odometry_.update(estimator_.state(), s, status_.phase == Phase::kPush, odometryParams());
   return true;
 }
 
@@ -226,10 +239,9 @@ void JumpController::planStage(const SensorData& s) {
       break;
     case Phase::kPush:
       if (tp >= traj_.times.T[3]) {
-        const est::EstimatedState& e = estimator_.state();
-        landing_posture_ = flight::landingPosture(e.R.transpose() * e.v);
         status_.t_flight = t;
         enter(Phase::kFlight, t);
+        updateLandingPosture();
       }
       break;
     case Phase::kFlight:
@@ -264,6 +276,7 @@ void JumpController::controlStage(const SensorData& s, ActuatorCommand& out) {
       pushControl(s, out, t - status_.phase_start);
       break;
     case Phase::kFlight:
+      if (!phase_changed) updateLandingPosture();
       flight::flightCommand(landing_posture_, out);
       status_.f_world.setZero();
       break;
@@ -271,7 +284,43 @@ void JumpController::controlStage(const SensorData& s, ActuatorCommand& out) {
       dampingCommand(out);
       return;
   }
-  if (!clampCommand(out)) goSafe(SafeReason::kBadOutput, out);
+  if (!clampCommand(out)) {
+    goSafe(SafeReason::kBadOutput, out);
+    return;
+  }
+  status_.torque_limited += limitCommandedTorque(out, s.joints.q, s.joints.qd, config::kJump.torque_margin);
+}
+
+PushOdometryParams JumpController::odometryParams() const {
+  const auto& J = config::kJump;
+  return PushOdometryParams{J.odometry_load_share, J.odometry_friction_ratio, J.odometry_velocity_gain};
+}
+
+// Where the feet go in flight. The body keeps moving ballistically until the
+// feet touch at landing_height; after touchdown the stance controller
+// re-centres it over the feet, so the robot comes to rest over the feet's
+// centre = touchdown point + placement shift. The shift is the Raibert
+// placement (which the take-off mapping already counted in the jump) plus a
+// bounded correction that moves that rest point onto the commanded landing
+// point when the take-off state was off.
+void JumpController::updateLandingPosture() {
+  const est::EstimatedState& e = estimator_.state();
+  const auto& F = config::kFlight;
+  const double g = config::kRobot.gravity;
+  const Vec3& p = odometry_.p();
+  const Vec3& v = odometry_.v();
+  const double drop = std::fmax(p.z() - F.landing_height, 0.0);
+  const double t_rem = (v.z() + std::sqrt(v.z() * v.z() + 2.0 * g * drop)) / g;
+  Vec3 td = p + v * t_rem;
+  td.z() = 0.0;
+  const Vec3 raibert = flight::raibertShift(Vec3(v.x(), v.y(), 0.0));
+  Vec3 corr = status_.landing_goal - (td + raibert);
+  corr.z() = 0.0;
+  const double n = corr.norm();
+  if (n > F.landing_correction_max) corr *= F.landing_correction_max / n;
+  if (!corr.allFinite()) corr.setZero();
+  status_.touchdown_predicted = td;
+  landing_posture_ = flight::levelLandingPosture(e.R, yawOf(e.R), raibert + corr);
 }
 
 void JumpController::tick(const SensorData& s, ActuatorCommand& out) {

@@ -9,8 +9,11 @@
 //  PUSH:    the minimum-jerk plan (solved once at PUSH entry, from the
 //           estimated CoM state to the take-off state of the command),
 //           tracked by the VMC every tick (kp = kd = 0 at the motors,
-//           tau_ff = VMC torque).
-//  FLIGHT:  joint PD to the landing posture.
+//           tau_ff = VMC torque); the loaded-feet odometry
+//           (push_odometry.hpp) runs alongside for the flight phase.
+//  FLIGHT:  joint PD to the level landing posture, re-placed every tick so
+//           that the stance centre lands on the commanded point.
+//  Every command is kept inside the joint torque limit (torque_limit.hpp).
 //  SAFE:    damping command; left only by reset().
 //
 // One instance is statically allocated by its owner; tick() never allocates.
@@ -19,6 +22,7 @@
 #include "control/common/robot_io.hpp"
 #include "control/estimator/state_estimator.hpp"
 #include "control/flight/flight_controller.hpp"
+#include "control/jump/push_odometry.hpp"
 #include "control/safety/input_guard.hpp"
 #include "control/takeoff/jump_command.hpp"
 #include "control/planner/min_jerk_planner.hpp"
@@ -44,6 +48,11 @@ struct ControllerStatus {
   vmc::VmcStatus vmc_status = vmc::VmcStatus::kOk;
   wbc::WbcStatus wbc_status = wbc::WbcStatus::kOk;
   int qp_failures = 0;             // ticks whose QP fell back
+  int torque_limited = 0;          // joint-ticks whose command was cut to the torque limit
+  // Landing point of the current / last jump (world, odometry frame of the
+  // push) and the touchdown point predicted in flight.
+  Vec3 landing_goal = Vec3::Zero();
+  Vec3 touchdown_predicted = Vec3::Zero();
   int jumps_started = 0;
   int jumps_landed = 0;
   // Times of the last jump's phase boundaries (controller time, s).
@@ -75,6 +84,7 @@ class JumpController {
   const ControllerStatus& status() const { return status_; }
   const est::EstimatedState& estimate() const { return estimator_.state(); }
   const plan::MinJerkTrajectory& trajectory() const { return traj_; }
+  const PushOdometry& odometry() const { return odometry_; }
 
  private:
   void enter(Phase p, double t);
@@ -82,8 +92,11 @@ class JumpController {
   void stanceControl(const SensorData& s, ActuatorCommand& out, bool run_wbc);
   void pushControl(const SensorData& s, ActuatorCommand& out, double t);
   void goSafe(SafeReason r, ActuatorCommand& out);
+  void updateLandingPosture();
+  PushOdometryParams odometryParams() const;
 
   est::StateEstimator estimator_;
+  PushOdometry odometry_;
   vmc::VirtualModelController vmc_;
   wbc::LandingWbc wbc_;
   plan::MinJerkTrajectory traj_{};

@@ -18,6 +18,12 @@ double alongBox(double ux, double uy, double hx, double hy) {
 
 double flightTime(double vz) { return 2.0 * vz / config::kRobot.gravity; }
 
+// Seconds of take-off speed the body travels beyond its touchdown point: the
+// flight phase places the feet raibert_gain * v ahead, and the stance
+// re-centres the body over them (valid while that shift is under the cap,
+// i.e. for every speed inside Table I's box).
+double restAfterTouchdown() { return config::kFlight.raibert_gain; }
+
 }  // namespace
 
 double reachAlong(double direction_rad, double vz) {
@@ -25,7 +31,7 @@ double reachAlong(double direction_rad, double vz) {
   const double ux = std::cos(direction_rad), uy = std::sin(direction_rad);
   const double p_max = alongBox(ux, uy, T.p_max.x, T.p_max.y);
   const double v_max = alongBox(ux, uy, T.v_max.x, T.v_max.y);
-  return p_max + v_max * flightTime(vz);
+  return p_max + v_max * (flightTime(vz) + restAfterTouchdown());
 }
 
 TakeoffTarget mapJumpCommand(const JumpCommand& cmd) {
@@ -40,7 +46,8 @@ TakeoffTarget mapJumpCommand(const JumpCommand& cmd) {
   const double ux = std::cos(cmd.direction_rad), uy = std::sin(cmd.direction_rad);
   const double p_max = alongBox(ux, uy, T.p_max.x, T.p_max.y);
   const double v_max = alongBox(ux, uy, T.v_max.x, T.v_max.y);
-  t.reach_m = p_max + v_max * t.flight_time;
+  const double t_eff = t.flight_time + restAfterTouchdown();
+  t.reach_m = p_max + v_max * t_eff;
   double d = cmd.distance_m;
   if (d > t.reach_m) {
     d = t.reach_m;
@@ -48,8 +55,9 @@ TakeoffTarget mapJumpCommand(const JumpCommand& cmd) {
   }
   const double a = p_max / t.reach_m;
   const double p = a * d;
-  const double v = (1.0 - a) * d / t.flight_time;
+  const double v = (1.0 - a) * d / t_eff;
   t.dp = Vec3(p * ux, p * uy, std::clamp(J.takeoff_dz, T.p_min.z, T.p_max.z));
+  t.landing = Vec3(d * ux, d * uy, 0.0);
   t.v = Vec3(v * ux, v * uy, vz);
   t.a = Vec3(0.0, 0.0, std::clamp(J.takeoff_az, T.a_min.z, T.a_max.z));
   // Yaw: the same split between the push and the flight.

@@ -2,8 +2,11 @@
 // mapping into the take-off state of Table I.
 //
 // The landing displacement of a jump is the push displacement plus the
-// ballistic flight: d = |p_xy| + |v_xy| t_f along the direction u, with
-// t_f = 2 v_z / g (take-off and touch-down at the same body height). Table
+// ballistic flight plus the re-centring after touchdown:
+// d = |p_xy| + |v_xy| (t_f + k_r) along the direction u, with t_f = 2 v_z / g
+// (take-off and touch-down at the same body height) and k_r the flight
+// phase's Raibert gain (the feet land k_r v ahead of the body, and the
+// stance brings the body to rest over them). Table
 // I's box limits p_xy and v_xy per axis, so along u the push can move at most
 // p_max(u) = min(0.15 / |u_x|, 0.10 / |u_y|) and the take-off speed is at most
 // v_max(u) = min(0.30 / |u_x|, 0.16 / |u_y|). The command is split in the
@@ -29,6 +32,7 @@ struct TakeoffTarget {
   Vec3 a = Vec3::Zero();       // take-off acceleration, m/s^2
   double push_yaw = 0.0;       // rad turned during the push
   double takeoff_yaw_rate = 0.0;  // rad/s at take-off
+  Vec3 landing = Vec3::Zero(); // horizontal landing displacement (body frame at the start), m
   double flight_time = 0.0;    // predicted, s
   double reach_m = 0.0;        // furthest landing distance in this direction
   double max_yaw = 0.0;        // furthest yaw

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "control/jump/torque_limit.hpp"
+
 namespace omnileap::hil {
 
 namespace {
@@ -35,6 +37,7 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
   const auto& lim = config::kRobot.limits.tau_max;
   const int jumps_landed0 = loop.controller().status().jumps_landed;
   while (true) {
+    const Vec12 q_begin = loop.sim().truth().q, qd_begin = loop.sim().truth().qd;
     loop.step();
     const double t = loop.time();
     const RobotSimulator& sim = loop.sim();
@@ -42,6 +45,14 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
     const TickRecord& rec = loop.lastRecord();
     const jump::ControllerStatus& st = loop.controller().status();
     if (st.phase == jump::Phase::kPush && r.t_push == 0.0) r.t_push = t;
+    const ActuatorCommand& cmd_sent = loop.lastCommand();
+    for (int j = 0; j < kNumJoints; ++j) {
+      const JointCommand& jc = cmd_sent.joint[j];
+      const double tc = std::max(std::abs(jump::commandedTorque(jc, q_begin[j], qd_begin[j])),
+                                 std::abs(jump::commandedTorque(jc, rec.q[j], rec.qd[j])));
+      r.peak_abs_tau_cmd[j] = std::max(r.peak_abs_tau_cmd[j], tc);
+      r.max_commanded_ratio = std::max(r.max_commanded_ratio, tc / lim[j % kJointsPerLeg]);
+    }
     for (int j = 0; j < kNumJoints; ++j) {
       const double a = std::abs(rec.tau[j]), ff = std::abs(rec.tau_ff[j]);
       r.peak_abs_tau[j] = std::max(r.peak_abs_tau[j], a);
@@ -99,7 +110,10 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
   r.flight_s = r.touched_down ? r.t_touchdown - r.t_liftoff : 0.0;
   r.apex_m = r.lifted_off ? r.apex_abs_m - z0 : 0.0;
   r.clamped = loop.controller().status().command_clamped;
-  for (int j = 0; j < kNumJoints; ++j) r.peak_abs_torque = std::max(r.peak_abs_torque, r.peak_abs_tau[j]);
+  for (int j = 0; j < kNumJoints; ++j) {
+    r.peak_abs_torque = std::max(r.peak_abs_torque, r.peak_abs_tau[j]);
+    r.peak_commanded_torque = std::max(r.peak_commanded_torque, r.peak_abs_tau_cmd[j]);
+  }
   if (!std::isfinite(r.min_friction_margin)) r.min_friction_margin = 0.0;
   r.success = r.touched_down && !r.went_safe && !r.diverged && !r.timed_out && !r.body_contact &&
               r.max_abs_roll_deg < p.max_tilt_deg && r.max_abs_pitch_deg < p.max_tilt_deg &&

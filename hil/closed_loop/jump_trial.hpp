@@ -12,6 +12,10 @@
 // under 15 deg from touchdown to the end, nothing but the feet touched the
 // ground, and 1 s after touchdown it stood still (|v| < 0.05 m/s,
 // |omega| < 0.2 rad/s).
+//
+// achieved = the body origin's horizontal displacement (world frame) at rest,
+// settle_after_touchdown after touchdown, relative to its position when the
+// command was given; the yaw change likewise.
 #pragma once
 
 #include "hil/closed_loop/closed_loop.hpp"
@@ -40,6 +44,12 @@ struct JumpResult {
   double apex_abs_m = 0.0;         // highest body origin above the ground
   double peak_abs_tau[kNumJoints] = {};  // applied joint torque, N m
   double peak_abs_tau_ff[kNumJoints] = {};  // commanded feed-forward, N m
+  // Commanded torque kp (q_ref - q) + kd (qd_ref - qd) + tau_ff, what the
+  // motor board executes (before its saturation), evaluated with the model's
+  // joint state at the start and at the end of each 1 ms tick.
+  double peak_abs_tau_cmd[kNumJoints] = {};
+  double peak_commanded_torque = 0.0;  // max over joints
+  double max_commanded_ratio = 0.0;    // max over joints and time of |tau_cmd| / limit
   double peak_abs_torque = 0.0;    // max over joints
   double torque_limit = 0.0;       // limit of the joint with the largest |tau| / limit
   double max_torque_ratio = 0.0;   // max over joints and time of |tau| / limit

@@ -13,6 +13,10 @@ struct FlightParams {
   double raibert_gain;        // foot placement shift per unit take-off speed (s): dx = gain * v
   double max_placement_shift; // |foot shift| cap (m)
   double foot_width_extra;    // extra lateral foot placement beyond the hip (m)
+  // In flight the feet are moved so that the stance the robot re-centres
+  // over after touchdown is centred on the commanded landing point: at most
+  // this far (m) from the Raibert placement.
+  double landing_correction_max;
 };
 
 inline constexpr FlightParams kFlight{
@@ -22,6 +26,7 @@ inline constexpr FlightParams kFlight{
     0.08,
     0.06,
     0.0,
+    0.04,
 };
 
 }  // namespace omnileap::config

@@ -26,6 +26,19 @@ struct JumpParams {
   double max_tilt;            // rad, roll or pitch beyond which the robot is unsafe
   // The damping command of the SAFE state.
   double safe_kd;             // N m s / rad
+  // Push/flight odometry on the loaded feet (control/jump/push_odometry.hpp).
+  double odometry_load_share;     // a foot is used with >= this share of the total vertical force
+  double odometry_friction_ratio; // ... and |f_t| / f_z below this (a sliding foot sits on the cone)
+  double odometry_velocity_gain;  // per-tick blend towards the loaded feet's velocity
+  // Commanded torque kp (q_ref - q) + kd (qd_ref - qd) + tau_ff is kept
+  // within this fraction of the joint torque limit (the motor board
+  // re-evaluates the PD between ticks, so the margin absorbs that drift).
+  double torque_margin;
+  // Calibration (fitted on the built-in model, see control/jump/README.md):
+  // the horizontal take-off state of a jump in direction u is scaled by
+  // 1 / (1 + k |u_y|), because the sliding far feet of a sideways push make
+  // the VMC (tracking the estimator) overshoot the take-off speed.
+  double lateral_slip_compensation;
 };
 
 inline constexpr JumpParams kJump{
@@ -45,6 +58,11 @@ inline constexpr JumpParams kJump{
     0.3,     // joint margin
     1.0,     // tilt (57 deg)
     1.0,     // safe kd
+    0.15,    // odometry: load share
+    0.4,     // odometry: friction ratio (mu 0.5 of Table I, with margin)
+    0.2,     // odometry: velocity gain (the estimator's)
+    0.95,    // torque margin
+    0.45,    // lateral slip compensation k (fitted at 0.15 m left and front-left)
 };
 
 }  // namespace omnileap::config

@@ -13,16 +13,16 @@ double relativeError(const hil::JumpResult& r) {
 
 void printTable(const std::vector<NamedResult>& results) {
   std::printf(
-      "\n%-12s %6s %7s %7s %7s %7s %6s %6s %6s %6s %7s %9s %6s %6s %5s %s\n", "direction", "cmd_m", "ach_x",
-      "ach_y", "err_%", "yaw_dg", "push_s", "fly_s", "apex_m", "tau_pk", "tau_lim", "fric_marg", "roll", "pitch",
-      "body", "result");
+      "\n%-12s %6s %7s %7s %7s %7s %6s %6s %6s %6s %6s %7s %9s %6s %6s %5s %s\n", "direction", "cmd_m", "ach_x",
+      "ach_y", "err_%", "yaw_dg", "push_s", "fly_s", "apex_m", "tau_pk", "cmd/lim", "tau_lim", "fric_marg", "roll",
+      "pitch", "body", "result");
   int ok = 0;
   for (const auto& n : results) {
     const auto& r = n.r;
-    std::printf("%-12s %6.3f %7.3f %7.3f %7.1f %7.1f %6.3f %6.3f %6.3f %6.1f %7.1f %9.1f %6.1f %6.1f %5s %s%s\n",
+    std::printf("%-12s %6.3f %7.3f %7.3f %7.1f %7.1f %6.3f %6.3f %6.3f %6.1f %7.3f %7.1f %9.1f %6.1f %6.1f %5s %s%s\n",
                 n.direction.c_str(), r.command.distance_m, r.achieved.x(), r.achieved.y(), 100.0 * relativeError(r),
                 r.achieved.z() * 180.0 / M_PI, r.pushoff_s, r.flight_s, r.apex_m, r.peak_abs_torque,
-                r.torque_limit, r.min_friction_margin, r.max_abs_roll_deg, r.max_abs_pitch_deg,
+                r.max_commanded_ratio, r.torque_limit, r.min_friction_margin, r.max_abs_roll_deg, r.max_abs_pitch_deg,
                 r.body_contact ? "yes" : "no", r.success ? "success" : "FAIL", r.clamped ? " (clamped)" : "");
     ok += r.success;
   }
@@ -50,10 +50,13 @@ bool writeJson(const std::string& path, const std::vector<NamedResult>& results)
                  r.t_liftoff, r.pushoff_s, r.flight_s, r.apex_m, r.apex_abs_m);
     std::fprintf(f, "   \"peak_abs_torque\": %.3f, \"torque_limit\": %.1f, \"max_torque_ratio\": %.4f,\n",
                  r.peak_abs_torque, r.torque_limit, r.max_torque_ratio);
+    std::fprintf(f, "   \"peak_commanded_torque\": %.3f, \"max_commanded_ratio\": %.4f,\n", r.peak_commanded_torque,
+                 r.max_commanded_ratio);
     std::fprintf(f, "   \"peak_abs_torque_per_joint\": {");
     for (int j = 0; j < 12; ++j)
-      std::fprintf(f, "%s\"%s\": {\"tau\": %.3f, \"tau_ff\": %.3f, \"limit\": %.1f}", j ? ", " : "", joints[j],
-                   r.peak_abs_tau[j], r.peak_abs_tau_ff[j], config::kRobot.limits.tau_max[j % 3]);
+      std::fprintf(f, "%s\"%s\": {\"tau\": %.3f, \"tau_ff\": %.3f, \"tau_cmd\": %.3f, \"limit\": %.1f}", j ? ", " : "",
+                   joints[j], r.peak_abs_tau[j], r.peak_abs_tau_ff[j], r.peak_abs_tau_cmd[j],
+                   config::kRobot.limits.tau_max[j % 3]);
     std::fprintf(f, "},\n");
     std::fprintf(f, "   \"min_friction_margin_n\": %.3f, \"body_contact\": %s,\n", r.min_friction_margin,
                  r.body_contact ? "true" : "false");

@@ -234,11 +234,16 @@ int main(int argc, char** argv) {
       if (n.r.success) errs.push_back(simtool::relativeError(n.r));
     }
     std::sort(errs.begin(), errs.end());
+    double cmd_ratio = 0.0, applied_ratio = 0.0;
+    for (const auto& n : plan) {
+      cmd_ratio = std::max(cmd_ratio, n.r.max_commanded_ratio);
+      applied_ratio = std::max(applied_ratio, n.r.max_torque_ratio);
+    }
     std::printf("sweep: %d of %zu succeeded (%.1f%%)", ok, plan.size(), 100.0 * ok / double(plan.size()));
     if (!errs.empty())
       std::printf("; landing error / distance over the successes: median %.1f%%, p90 %.1f%%, max %.1f%%",
                   100 * errs[errs.size() / 2], 100 * errs[size_t(0.9 * double(errs.size() - 1))], 100 * errs.back());
-    std::printf("\n");
+    std::printf("\nsweep: peak torque / limit over all jumps: commanded %.3f, applied %.3f\n", cmd_ratio, applied_ratio);
   }
   if (!json.empty()) {
     mkdirs(dirOf(json));

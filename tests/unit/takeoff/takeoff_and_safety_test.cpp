@@ -30,7 +30,10 @@ SensorData standingSensors() {
 }  // namespace
 
 TEST(JumpCommand, BallisticDisplacementAddsUpToTheCommand) {
-  // d = |dp_xy| + |v_xy| * t_f with t_f = 2 vz / g, along the commanded direction.
+  // d = |dp_xy| + |v_xy| * (t_f + k_r) with t_f = 2 vz / g and k_r the
+  // Raibert gain (the re-centring over feet placed k_r v ahead), along the
+  // commanded direction.
+  const double kr = config::kFlight.raibert_gain;
   for (double deg = -180; deg < 180; deg += 7.5) {
     const double th = deg * M_PI / 180;
     for (double d : {0.0, 0.05, 0.1, 0.15}) {
@@ -38,8 +41,12 @@ TEST(JumpCommand, BallisticDisplacementAddsUpToTheCommand) {
       ASSERT_TRUE(t.valid);
       EXPECT_FALSE(t.clamped) << deg << " " << d;
       EXPECT_NEAR(t.flight_time, 2 * t.v.z() / config::kRobot.gravity, 1e-12);
-      const double landed = t.dp.head<2>().norm() + t.v.head<2>().norm() * t.flight_time;
+      const double landed = t.dp.head<2>().norm() + t.v.head<2>().norm() * (t.flight_time + kr);
       EXPECT_NEAR(landed, d, 1e-12);
+      EXPECT_NEAR(t.landing.x(), d * std::cos(th), 1e-12);
+      EXPECT_NEAR(t.landing.y(), d * std::sin(th), 1e-12);
+      // The Raibert shift stays under its cap, so the model holds.
+      EXPECT_LE(kr * t.v.head<2>().norm(), config::kFlight.max_placement_shift);
       if (d > 0) {
         // Along the direction, not across it.
         EXPECT_NEAR(std::atan2(t.dp.y(), t.dp.x()), std::atan2(std::sin(th), std::cos(th)), 1e-9);
@@ -51,12 +58,12 @@ TEST(JumpCommand, BallisticDisplacementAddsUpToTheCommand) {
 }
 
 TEST(JumpCommand, EightDirectionsAtFifteenCentimetresAreReachable) {
-  // Sideways is the tightest: 0.10 m push + 0.16 m/s * t_f must reach 0.15 m.
+  // Sideways is the tightest: 0.10 m push + 0.16 m/s * (t_f + k_r) must reach 0.15 m.
   for (int k = 0; k < 8; ++k) {
     const double th = k * M_PI / 4;
     EXPECT_GE(jump::reachAlong(th, config::kJump.takeoff_vz), 0.15) << k;
   }
-  const double tf = 2 * config::kJump.takeoff_vz / config::kRobot.gravity;
+  const double tf = 2 * config::kJump.takeoff_vz / config::kRobot.gravity + config::kFlight.raibert_gain;
   EXPECT_NEAR(jump::reachAlong(M_PI / 2, config::kJump.takeoff_vz), 0.10 + 0.16 * tf, 1e-12);
   EXPECT_NEAR(jump::reachAlong(0, config::kJump.takeoff_vz), 0.15 + 0.30 * tf, 1e-12);
 }
@@ -66,7 +73,9 @@ TEST(JumpCommand, TooFarIsClampedToTheReachAndFlagged) {
   ASSERT_TRUE(t.valid);
   EXPECT_TRUE(t.clamped);
   EXPECT_TRUE(insideBox(t));
-  EXPECT_NEAR(t.dp.head<2>().norm() + t.v.head<2>().norm() * t.flight_time, t.reach_m, 1e-12);
+  EXPECT_NEAR(t.dp.head<2>().norm() + t.v.head<2>().norm() * (t.flight_time + config::kFlight.raibert_gain), t.reach_m,
+              1e-12);
+  EXPECT_NEAR(t.landing.head<2>().norm(), t.reach_m, 1e-12);
   const jump::TakeoffTarget y = jump::mapJumpCommand({0.0, 0.1, 10.0});
   EXPECT_TRUE(y.clamped);
   EXPECT_NEAR(y.push_yaw + y.takeoff_yaw_rate * y.flight_time, y.max_yaw, 1e-12);

@@ -1,0 +1,150 @@
+// The level landing posture, the torque limiter and the flight odometry,
+// each against frames and numbers worked out by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/flight/flight_controller.hpp"
+#include "control/jump/push_odometry.hpp"
+#include "control/jump/torque_limit.hpp"
+#include "control/kinematics/leg_kinematics.hpp"
+
+using namespace omnileap;
+
+namespace {
+Mat3 rotY(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
+Mat3 rotX(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
+Mat3 rotZ(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+}  // namespace
+
+TEST(LevelLandingPosture, LevelBodyGivesTheBodyFramePosture) {
+  // R = I, yaw 0: the same feet as landingPosture() with the same shift.
+  const Vec3 v(0.2, -0.1, 0.0);
+  const flight::LandingPosture a = flight::landingPosture(v);
+  const flight::LandingPosture b = flight::levelLandingPosture(Mat3::Identity(), 0.0, flight::raibertShift(v));
+  ASSERT_TRUE(b.reachable);
+  for (int leg = 0; leg < 4; ++leg) EXPECT_LT((a.foot_body[leg] - b.foot_body[leg]).norm(), 1e-12);
+}
+
+TEST(LevelLandingPosture, PitchedAndRolledBodyStillPutsTheFeetUnderTheHipsInTheWorld) {
+  const auto& F = config::kFlight;
+  const double yaw = 0.7;
+  const Mat3 R = rotZ(yaw) * rotY(-0.13) * rotX(0.08);  // nose up 0.13 rad, rolled 0.08 rad
+  const Vec3 shift(0.012, -0.02, 0.0);
+  const flight::LandingPosture lp = flight::levelLandingPosture(R, yaw, shift);
+  ASSERT_TRUE(lp.reachable);
+  for (int leg = 0; leg < 4; ++leg) {
+    const kin::LegParams p = kin::legParams(leg);
+    // The joints reach the target (IK round trip) ...
+    const Vec3 foot_b = kin::footInBody(leg, lp.q.segment<3>(3 * leg));
+    EXPECT_LT((foot_b - lp.foot_body[leg]).norm(), 1e-9);
+    // ... and, seen in the world, the foot is landing_height below the body
+    // origin, under its hip in the heading frame, plus the shift.
+    const Vec3 w = R * foot_b;
+    EXPECT_NEAR(w.z(), -F.landing_height, 1e-9);
+    const Vec3 hip_heading = rotZ(yaw) * Vec3(p.abad_location.x(), p.abad_location.y() + p.side * p.l1, 0.0);
+    EXPECT_NEAR(w.x(), hip_heading.x() + shift.x(), 1e-9);
+    EXPECT_NEAR(w.y(), hip_heading.y() + shift.y(), 1e-9);
+  }
+  // A 0.13 rad nose-up pitch with the old body-frame posture would have put
+  // the feet 0.27 sin(0.13) = 3.5 cm ahead: the level posture removes that.
+  const flight::LandingPosture body_frame = flight::landingPosture(Vec3::Zero());
+  const Vec3 w_old = rotY(-0.13) * body_frame.foot_body[0];
+  EXPECT_NEAR(w_old.x() - kin::legParams(0).abad_location.x() * std::cos(0.13), F.landing_height * std::sin(0.13),
+              1e-9);
+}
+
+TEST(TorqueLimit, FeedForwardIsClampedSoThatTheSumStaysInside) {
+  ActuatorCommand c{};
+  Vec12 q = Vec12::Zero(), qd = Vec12::Zero();
+  const double lim_knee = config::kRobot.limits.tau_max[2];
+  // Knee of leg 0: kp 40, error 0.1 rad -> PD 4 N m; kd 1, qd_ref - qd = -2 -> -2: PD = 2 N m.
+  JointCommand& k = c.joint[2];
+  k.kp = 40.0;
+  k.kd = 1.0;
+  k.q_ref = 0.1;
+  k.qd_ref = 0.0;
+  qd[2] = 2.0;
+  k.tau_ff = 100.0;
+  EXPECT_EQ(jump::limitCommandedTorque(c, q, qd, 1.0), 1);
+  EXPECT_NEAR(k.tau_ff, lim_knee - 2.0, 1e-12);
+  EXPECT_NEAR(jump::commandedTorque(k, q[2], qd[2]), lim_knee, 1e-12);
+  // Targets untouched, and a command already inside is left alone.
+  EXPECT_EQ(k.q_ref, 0.1);
+  JointCommand& a = c.joint[0];
+  a.kp = 10;
+  a.q_ref = 0.5;
+  a.tau_ff = -3;  // 5 - 3 = 2 N m
+  EXPECT_EQ(jump::limitCommandedTorque(c, q, qd, 1.0), 0);
+  EXPECT_EQ(a.tau_ff, -3.0);
+  EXPECT_EQ(a.q_ref, 0.5);
+}
+
+TEST(TorqueLimit, PdAloneBeyondTheLimitIsScaledDownKeepingItsSign) {
+  ActuatorCommand c{};
+  Vec12 q = Vec12::Zero(), qd = Vec12::Zero();
+  const double lim_hip = config::kRobot.limits.tau_max[1];
+  JointCommand& h = c.joint[4];  // FL hip
+  h.kp = 100.0;
+  h.kd = 2.0;
+  q[4] = 0.3;
+  h.q_ref = -0.2;    // kp * -0.5 = -50
+  qd[4] = 1.0;
+  h.qd_ref = -1.0;   // kd * -2 = -4: PD = -54 N m
+  h.tau_ff = 5.0;
+  const double margin = 0.9;
+  EXPECT_EQ(jump::limitCommandedTorque(c, q, qd, margin), 1);
+  EXPECT_EQ(h.tau_ff, 0.0);
+  EXPECT_NEAR(jump::commandedTorque(h, q[4], qd[4]), -margin * lim_hip, 1e-12);
+  // Both errors shrank by the same factor s = 0.9 * 17 / 54.
+  const double s = margin * lim_hip / 54.0;
+  EXPECT_NEAR(h.q_ref - q[4], -0.5 * s, 1e-12);
+  EXPECT_NEAR(h.qd_ref - qd[4], -2.0 * s, 1e-12);
+}
+
+TEST(PushOdometry, InFlightItIsBallistic) {
+  // No stance: v += a dt, p += v dt (semi-implicit Euler): after n ticks of
+  // free fall p_z = z0 + vz t - g dt^2 n (n + 1) / 2, horizontal speed kept.
+  jump::PushOdometry odo;
+  const Vec3 p0(0.1, -0.2, 0.32), v0(0.2, 0.1, 1.5);
+  odo.reset(p0, v0, 0.0);
+  est::EstimatedState e;
+  e.accel_world = Vec3(0, 0, -config::kRobot.gravity);
+  SensorData s;
+  const jump::PushOdometryParams prm{0.15, 0.4, 0.2};
+  const int n = 300;
+  const double dt = 0.001;
+  for (int k = 1; k <= n; ++k) {
+    s.time = k * dt;
+    odo.update(e, s, false, prm);
+  }
+  const double g = config::kRobot.gravity, t = n * dt;
+  EXPECT_NEAR(odo.v().z(), v0.z() - g * t, 1e-12);
+  EXPECT_NEAR(odo.p().x(), p0.x() + v0.x() * t, 1e-12);
+  EXPECT_NEAR(odo.p().y(), p0.y() + v0.y() * t, 1e-12);
+  EXPECT_NEAR(odo.p().z(), p0.z() + v0.z() * t - g * dt * dt * n * (n + 1) / 2.0, 1e-12);
+  EXPECT_EQ(odo.feetUsed(), 0);
+}
+
+TEST(PushOdometry, ASlidingOrUnloadedFootIsNotUsed) {
+  // Standing still: every foot implies v = 0 (qd = 0, omega = 0). Feet 0 and
+  // 1 carry the body; foot 2 slides (|f_t| = 0.6 f_z), foot 3 is nearly
+  // unloaded: only 0 and 1 are used, and the estimate decays towards 0.
+  jump::PushOdometry odo;
+  odo.reset(Vec3::Zero(), Vec3(0.5, 0, 0), 0.0);
+  est::EstimatedState e;
+  e.accel_world.setZero();
+  for (int i = 0; i < 4; ++i) e.foot_body[i] = kin::footInBody(i, Vec3(config::kStandJoint[0], config::kStandJoint[1], config::kStandJoint[2]));
+  e.foot_force_world[0] = Vec3(1, 0, 40);
+  e.foot_force_world[1] = Vec3(0, 2, 40);
+  e.foot_force_world[2] = Vec3(0, 12, 20);
+  e.foot_force_world[3] = Vec3(0, 0, 3);
+  SensorData s;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) s.joints.q[3 * i + j] = config::kStandJoint[j];
+  s.time = 0.001;
+  const jump::PushOdometryParams prm{0.15, 0.4, 0.2};
+  odo.update(e, s, true, prm);
+  EXPECT_EQ(odo.feetUsed(), 2);
+  EXPECT_NEAR(odo.v().x(), 0.5 * (1 - 0.2), 1e-12);
+}
