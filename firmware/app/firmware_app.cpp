@@ -41,8 +41,9 @@ FirmwareApp::FirmwareApp(can::CanBus* const (&buses)[kIoBuses], platform::Clock&
       io_(taps_.ptr),
       startup_(cfg.startup),
       sched_(clock, schedConfig(this, &FirmwareApp::onOverrunSafe)) {
-  const StageFn fns[kNumStages] = {&FirmwareApp::canRx, &FirmwareApp::control, &FirmwareApp::safety,
-                                   &FirmwareApp::canTx, &FirmwareApp::log,     &FirmwareApp::monitor};
+  const StageFn fns[kNumStages] = {&FirmwareApp::canRx,  &FirmwareApp::estimate, &FirmwareApp::plan,
+                                   &FirmwareApp::control, &FirmwareApp::safety,  &FirmwareApp::canTx,
+                                   &FirmwareApp::log,     &FirmwareApp::monitor};
   sched_.addStages(kStageTable, fns, this);
   startup_.start();
   AppStatus s;
@@ -103,11 +104,34 @@ void FirmwareApp::runProgram(double t) {
   stand_since_ = -1.0;
 }
 
+// The three controller stages together are JumpController::tick (bit-identical
+// commands, tested in control/jump): estimate, plan only when the estimate is
+// good, control always (in SAFE it emits the damping command).
+void FirmwareApp::estimate(void* self) {
+  auto* a = static_cast<FirmwareApp*>(self);
+  a->estimate_ok_ = false;
+  if (a->mode_ != AppMode::kRun) return;
+  a->estimate_ok_ = a->ctrl_.estimateStage(a->io_.sensors());
+}
+
+// The jump program runs here, before planStage, so a command accepted this
+// tick is seen by this tick's phase schedule (as in tick()). command() only
+// looks at the phase, which estimateStage leaves alone unless it goes SAFE.
+void FirmwareApp::plan(void* self) {
+  auto* a = static_cast<FirmwareApp*>(self);
+  if (a->mode_ != AppMode::kRun) return;
+  if (!a->estimate_ok_) {
+    ++a->plans_skipped_;
+    return;
+  }
+  a->runProgram(a->t_);
+  a->ctrl_.planStage(a->io_.sensors());
+}
+
 void FirmwareApp::control(void* self) {
   auto* a = static_cast<FirmwareApp*>(self);
   if (a->mode_ != AppMode::kRun) return;
-  a->runProgram(a->t_);
-  a->ctrl_.tick(a->io_.sensors(), a->cmd_);
+  a->ctrl_.controlStage(a->io_.sensors(), a->cmd_);
 }
 
 void FirmwareApp::safety(void* self) {

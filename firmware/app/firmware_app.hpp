@@ -77,6 +77,9 @@ class FirmwareApp {
   int restarts() const { return restarts_; }
   // Jumps the program has issued.
   int jumpsIssued() const { return issued_; }
+  // Ticks (in kRun) on which the plan stage did nothing because estimate
+  // reported the controller SAFE; control still ran (damping command).
+  int64_t plansSkipped() const { return plans_skipped_; }
 
  private:
   struct Taps {
@@ -86,6 +89,8 @@ class FirmwareApp {
   };
 
   static void canRx(void* self);
+  static void estimate(void* self);
+  static void plan(void* self);
   static void control(void* self);
   static void safety(void* self);
   static void canTx(void* self);
@@ -110,6 +115,8 @@ class FirmwareApp {
   AppMode mode_ = AppMode::kStartup;
   int64_t tick_ = 0;           // the tick being run (can_rx sets it)
   double t_ = 0.0;             // controller time of this tick, s
+  bool estimate_ok_ = false;   // this tick's estimateStage result (false: SAFE, plan skipped)
+  int64_t plans_skipped_ = 0;  // ticks in kRun whose plan stage was skipped (controller SAFE)
   ActuatorCommand cmd_{};      // the controller's command
   const ActuatorCommand* out_ = nullptr;  // what can_tx sends this tick (null: nothing)
   int64_t overrun_safe_ = 0;

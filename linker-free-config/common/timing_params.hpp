@@ -17,9 +17,13 @@ namespace omnileap::config {
 struct TimingParams {
   int64_t period_ns;            // the tick (1 kHz)
   int64_t margin_ns;            // kept free in every tick (model step, OS, logging thread wake-ups)
-  // Per-stage budgets (ns). "control" is estimate + plan + VMC/WBC inside
-  // JumpController::tick (the 500 Hz landing WBC runs inside it every 2nd tick).
+  // Per-stage budgets (ns), one per JumpController stage: "estimate" = input
+  // guard + state estimator, "plan" = the jump program + phase schedule + the
+  // min-jerk solve at PUSH entry, "control" = WBC (500 Hz, every 2nd tick) /
+  // VMC / flight PD / damping.
   int64_t can_rx_budget_ns;
+  int64_t estimate_budget_ns;
+  int64_t plan_budget_ns;
   int64_t control_budget_ns;
   int64_t safety_budget_ns;
   int64_t can_tx_budget_ns;
@@ -45,7 +49,9 @@ inline constexpr TimingParams kTiming{
     1000000,  // period 1 ms
     300000,   // margin
     100000,   // can_rx
-    400000,   // control
+    100000,   // estimate
+    100000,   // plan
+    200000,   // control
     50000,    // safety
     100000,   // can_tx
     30000,    // log

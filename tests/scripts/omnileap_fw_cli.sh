@@ -32,17 +32,33 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 need_stage = ["budget_ns", "min_ns", "median_ns", "p99_ns", "p999_ns", "max_ns", "overruns"]
 stages = j["stages"]
-for s in ["can_rx", "control", "safety", "can_tx", "log"]:
-    assert s in stages, "stage %s missing" % s
+order = ["can_rx", "estimate", "plan", "control", "safety", "can_tx", "log", "monitor"]
+assert list(stages.keys()) == order, list(stages.keys())
+edges = j["hist_edges_ns"]
+assert all(a < b for a, b in zip(edges, edges[1:])), "histogram edges not increasing"
 for name, s in stages.items():
     for k in need_stage:
         assert k in s, "%s: %s missing" % (name, k)
     assert s["min_ns"] <= s["median_ns"] <= s["p99_ns"] <= s["p999_ns"] <= s["max_ns"], name
     assert s["budget_ns"] > 0, name
+    # the histogram holds every run, and the max lies in its last non-empty bin
+    h = s["hist"]
+    assert len(h) == len(edges) + 1, name
+    assert sum(h) == s["runs"], (name, sum(h), s["runs"])
+    last = max(i for i, c in enumerate(h) if c > 0)
+    lo = 0 if last == 0 else edges[last - 1]
+    hi = edges[last] if last < len(edges) else float("inf")
+    assert lo <= s["max_ns"] < hi, (name, lo, s["max_ns"], hi)
+    assert 0 <= s["max_tick"] < 3000, name
+# the budgets of one tick fit in the period minus the 300 us margin
+assert sum(s["budget_ns"] for s in stages.values()) <= 700000
 for k in ["median_ns", "max_ns", "jitter_max_ns", "missed"]:
     assert k in j["tick"], "tick.%s missing" % k
 assert j["ticks"] == 3000, j["ticks"]
-assert stages["control"]["runs"] == 3000
+for s in ["estimate", "plan", "control"]:
+    assert stages[s]["runs"] == 3000, s
+assert sum(j["tick"]["hist"]) == 3000
+assert "throttle" in j and "placement" in j
 assert "model" not in stages, "the model step is not a firmware stage"
 PY
 # The exit status 3 must agree with the JSON (some max over its budget).

@@ -6,6 +6,8 @@
 #include <pthread.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdio>
@@ -27,6 +29,7 @@
 #include "omnileap_config.hpp"
 #include "platform/clock.hpp"
 #include "platform/realtime.hpp"
+#include "platform/rt_throttle.hpp"
 #include "platform/tsc.hpp"
 #include "timing_report.hpp"
 
@@ -37,8 +40,8 @@ namespace {
 const char* kUsage = R"(usage: omnileap-fw BUSES [--program P] [logging] [real-time options]
        omnileap-fw --timing N [--sim] [--paced] [--stress] [--json FILE] [--program P]
 
-The omnileap robot firmware: a cooperative 1 kHz loop (can_rx, control,
-safety, can_tx, log, monitor; firmware/README.md) that makes the robot jump.
+The omnileap robot firmware: a cooperative 1 kHz loop (can_rx, estimate, plan,
+control, safety, can_tx, log, monitor; firmware/README.md) that makes the robot jump.
 
 Buses (choose one):
   --sim                   the built-in model (hil/emulator) over in-process CAN buses
@@ -61,10 +64,12 @@ Timing:
                           max, margin; exit 3 if any stage's max exceeds its budget
   --paced                 at the real 1 kHz (tick jitter) instead of back to back (stage costs)
   --stress                a busy thread pinned to the other core while measuring
+                          (progress on stderr every 10 % for runs of 10000 ticks or more)
   --json FILE             write the timing report as JSON
 Real-time (each degrades with a one-line warning when not permitted):
-  --priority P            SCHED_FIFO priority (default 80; 0 = stay SCHED_OTHER). Back-to-back
-                          timing runs stay SCHED_OTHER unless --priority is given.
+  --priority P            SCHED_FIFO priority (default 80; 0 = stay SCHED_OTHER). A back-to-back
+                          FIFO timing run pauses 1 ms between ticks often enough to stay under
+                          the kernel's RT throttling (sched_rt_runtime_us), outside the measurement.
   --cpu C                 core of the control loop (default 1; logging/stress on the other)
   --no-rt                 no mlockall / SCHED_FIFO / pinning / stack pre-fault
   --tsc                   time stages with the calibrated TSC instead of CLOCK_MONOTONIC
@@ -207,24 +212,71 @@ Options parseArgs(int argc, char** argv) {
 }
 
 // Real-time set-up of the calling (control) thread; warnings to stderr.
-std::vector<std::string> setupRealtime(const Options& o, int priority) {
+// *fifo: whether SCHED_FIFO is in force afterwards; *pinned: whether pinned.
+std::vector<std::string> setupRealtime(const Options& o, int priority, bool* fifo, bool* pinned) {
   std::vector<std::string> w;
+  *fifo = false;
+  *pinned = false;
   if (o.no_rt) {
     w.push_back("warning: --no-rt: no mlockall, no SCHED_FIFO, not pinned, stack not pre-faulted");
+    std::fprintf(stderr, "omnileap-fw: %s\n", w.back().c_str());
     return w;
   }
   auto add = [&](const platform::RtResult& r) {
     if (!r.ok) w.push_back(r.message);
+    return r.ok;
   };
   add(platform::lockMemory());
   add(platform::prefaultStack(size_t(config::kTiming.stack_prefault_bytes)));
-  add(platform::pinToCpu(o.cpu));
+  *pinned = add(platform::pinToCpu(o.cpu));
   if (priority > 0)
-    add(platform::setFifoPriority(priority));
+    *fifo = add(platform::setFifoPriority(priority));
   else
-    w.push_back("note: SCHED_OTHER (no --priority): stage costs are measured without real-time priority");
+    w.push_back("note: SCHED_OTHER (--priority 0): stage costs are measured without real-time priority");
   for (const auto& s : w) std::fprintf(stderr, "omnileap-fw: %s\n", s.c_str());
   return w;
+}
+
+// A fixed piece of arithmetic (~1 us) timed after every tick, outside the
+// firmware: it does the same work every time, so its spikes are the
+// machine's (VM preemption, interrupts), not the code's. Reported as `probe`.
+__attribute__((noinline)) double probeWork(double x) {
+  for (int i = 0; i < 400; ++i) x = x * 0.999999 + 1e-9;
+  return x;
+}
+volatile double g_probe_sink = 1.0;
+
+// Involuntary context switches of the calling thread so far.
+long involuntarySwitches() {
+  rusage ru{};
+  if (getrusage(RUSAGE_THREAD, &ru) != 0) return -1;
+  return ru.ru_nivcsw;
+}
+
+// Steal + irq + softirq time (ms) of one CPU from /proc/stat (-1: unreadable).
+// Steal is time the hypervisor ran something else while this vCPU wanted to run.
+struct CpuLost {
+  double steal_ms = -1, irq_ms = -1;
+};
+CpuLost cpuLost(int cpu) {
+  CpuLost c;
+  FILE* f = std::fopen("/proc/stat", "r");
+  if (!f) return c;
+  char line[512];
+  const std::string want = "cpu" + std::to_string(cpu) + " ";
+  while (std::fgets(line, sizeof line, f)) {
+    if (std::strncmp(line, want.c_str(), want.size()) != 0) continue;
+    unsigned long long v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    if (std::sscanf(line + want.size(), "%llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4],
+                    &v[5], &v[6], &v[7]) == 8) {
+      const double ms_per_tick = 1000.0 / double(sysconf(_SC_CLK_TCK));
+      c.steal_ms = double(v[7]) * ms_per_tick;
+      c.irq_ms = double(v[5] + v[6]) * ms_per_tick;
+    }
+    break;
+  }
+  std::fclose(f);
+  return c;
 }
 
 int otherCpu(int cpu) { return cpu == 0 ? 1 : 0; }
@@ -256,10 +308,15 @@ struct Recorder {
   platform::Clock* clock = nullptr;
   bool record = false;
   std::vector<int64_t> stage[fw::kNumStages];
-  std::vector<int64_t> tick, jitter, model;
-  // The control stage split by the controller phase it ran in (the phase at
-  // the end of the tick), and phase entries over the whole run.
-  std::vector<int64_t> control_by_phase[6];
+  int64_t stage_max[fw::kNumStages] = {};
+  int64_t stage_max_tick[fw::kNumStages] = {};  // measured tick (0-based) of each stage's max
+  std::vector<int64_t> tick, jitter, model, probe;
+  int64_t tick_max = 0, tick_max_tick = 0, probe_max = 0, probe_max_tick = 0;
+  std::atomic<uint64_t> progress{0};
+  // The controller's three stages split by the controller phase they ran in
+  // (the phase at the end of the tick), and phase entries over the whole run.
+  static constexpr int kCtrlStages = 3;  // estimate, plan, control
+  std::vector<int64_t> by_phase[kCtrlStages][6];
   int phase_entries[6] = {0, 0, 0, 0, 0, 0};
   int prev_phase = -1;
   // Normal --sim runs: stop once the program is done and the robot stood this long.
@@ -267,33 +324,56 @@ struct Recorder {
   long long done_ticks = 0;
   int program_size = 0;
   bool restart_on_safe = false;
-  bool breathe = false;
-  int since_breath = 0;
+  platform::RtBreather* breather = nullptr;
   std::vector<std::string> safe_log;  // causes of the safe states that led to a restart (first 20)
   SimRig* rig = nullptr;
 
   void reserve(size_t n) {
     for (auto& v : stage) v.reserve(n);
-    for (auto& v : control_by_phase) v.reserve(n);
     tick.reserve(n);
     jitter.reserve(n);
     model.reserve(n);
+    probe.reserve(n);
   }
   static void hook(void* p) {
     auto* r = static_cast<Recorder*>(p);
     if (r->record) {
       const fw::Scheduler& s = r->app->scheduler();
+      const int64_t k = int64_t(r->tick.size());  // this tick's index in the measurement
       for (int i = 0; i < s.stageCount(); ++i)
-        if (s.ranLastTick(i)) r->stage[i].push_back(s.lastDuration(i));
-      r->tick.push_back(s.tickWork().last_ns);
+        if (s.ranLastTick(i)) {
+          const int64_t d = s.lastDuration(i);
+          r->stage[i].push_back(d);
+          if (d > r->stage_max[i]) {
+            r->stage_max[i] = d;
+            r->stage_max_tick[i] = k;
+          }
+        }
+      const int64_t td = s.tickWork().last_ns;
+      r->tick.push_back(td);
+      if (td > r->tick_max) {
+        r->tick_max = td;
+        r->tick_max_tick = k;
+      }
       const int ph = int(r->app->controller().status().phase);
-      if (r->app->mode() == fw::AppMode::kRun && s.ranLastTick(fw::kStageControl) && ph >= 0 && ph < 6) {
-        r->control_by_phase[ph].push_back(s.lastDuration(fw::kStageControl));
+      if (r->app->mode() == fw::AppMode::kRun && ph >= 0 && ph < 6) {
+        for (int c = 0; c < kCtrlStages; ++c)
+          if (s.ranLastTick(fw::kStageEstimate + c))
+            r->by_phase[c][ph].push_back(s.lastDuration(fw::kStageEstimate + c));
         if (ph != r->prev_phase) ++r->phase_entries[ph];
         r->prev_phase = ph;
       }
       const int64_t j = s.tickWork().last_jitter_ns;
       r->jitter.push_back(j < 0 ? -j : j);
+      const int64_t p0 = r->clock->now_ns();
+      g_probe_sink = probeWork(g_probe_sink);
+      const int64_t pd = r->clock->now_ns() - p0;
+      r->probe.push_back(pd);
+      if (pd > r->probe_max) {
+        r->probe_max = pd;
+        r->probe_max_tick = k;
+      }
+      r->progress.store(uint64_t(k + 1), std::memory_order_relaxed);
     }
     // --timing: a fall must not end the measurement of the jump phases:
     // put the model back on its feet and hand over again (counted). Before the
@@ -310,11 +390,12 @@ struct Recorder {
     }
     // Back to back under SCHED_FIFO the loop would use the CPU 100 % and hit
     // the kernel's RT throttling (sched_rt_runtime_us: 950 ms per 1 s), a
-    // ~50 ms stall that is not the firmware's. Yield 2 ms every 200 ticks,
-    // outside every measurement.
-    if (r->breathe && ++r->since_breath >= 200) {
-      r->since_breath = 0;
-      platform::sleepUntil(platform::monotonicNs() + 2000000);
+    // ~50 ms stall that is not the firmware's. The breather pauses 1 ms
+    // between two ticks often enough to stay well under it (outside every
+    // measurement: the next tick's stages are timed from their own start).
+    if (r->breather) {
+      const int64_t until = r->breather->pauseUntil(platform::monotonicNs());
+      if (until) platform::sleepUntil(until);
     }
     if (r->stop_after_done_ticks >= 0) {
       const bool done = r->app->jumpsIssued() >= r->program_size &&
@@ -347,11 +428,13 @@ std::string startupFailure(const fw::FirmwareApp& app) {
 // The --stress load: SCHED_OTHER (it is spawned by the control thread and
 // would inherit SCHED_FIFO; an RT busy loop would also eat the RT bandwidth
 // the kernel shares between cores and throttle the control thread).
-void busyLoop(std::atomic<bool>* stop, int cpu) {
+void busyLoop(std::atomic<bool>* stop, int cpu, std::atomic<int>* ran_on) {
   sched_param sp{};
   sp.sched_priority = 0;
   pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
-  platform::pinToCpu(cpu);
+  const platform::RtResult r = platform::pinToCpu(cpu);
+  if (!r.ok) std::fprintf(stderr, "omnileap-fw: --stress: %s\n", r.message);
+  ran_on->store(sched_getcpu());
   volatile uint64_t x = 0;
   while (!stop->load(std::memory_order_relaxed)) x = x + 1;
 }
@@ -461,7 +544,7 @@ int main(int argc, char** argv) {
   const bool timing = o.timing > 0;
   const bool paced = timing ? o.paced : !(o.sim && o.fast);
   int priority = o.priority;
-  if (priority < 0) priority = (timing && !paced) ? 0 : config::kTiming.rt_priority;
+  if (priority < 0) priority = config::kTiming.rt_priority;
   signal(SIGINT, onSignal);
   signal(SIGTERM, onSignal);
 
@@ -484,24 +567,76 @@ int main(int argc, char** argv) {
     else if (program.size == 0) ticks = 3000;
   }
 
-  rec.breathe = !paced && priority > 0 && !o.no_rt;
   std::vector<std::string> warnings;
   std::atomic<bool> stress_stop{false};
+  std::atomic<int> stress_cpu{-1};
+  std::atomic<bool> loop_done{false};
   std::thread stress;
   uint64_t ran = 0;
+  bool fifo = false, pinned = false;
+  int control_cpu_seen = -1;
+  long nivcsw = 0;
+  const platform::RtBandwidth bw = platform::rtBandwidth();
+  // Pause 1 ms after every run of this length: 90 % of the RT bandwidth
+  // (5.9 ms of loop per 1 ms pause with the default 950/1000 ms).
+  const int64_t kPauseNs = 1000000;
+  platform::RtBreather breather(platform::breatheRunNs(bw, kPauseNs, 0.9), kPauseNs);
+  std::string throttle_note;
+  const CpuLost lost0 = cpuLost(o.cpu);
   {
     // The control loop runs on its own thread so the process's main thread
     // (and its default policy) is left alone.
     std::thread control([&] {
-      warnings = setupRealtime(o, priority);
-      if (o.stress) stress = std::thread(busyLoop, &stress_stop, otherCpu(o.cpu));
+      warnings = setupRealtime(o, priority, &fifo, &pinned);
+      if (o.stress) stress = std::thread(busyLoop, &stress_stop, otherCpu(o.cpu), &stress_cpu);
+      if (!paced && fifo && breather.runNs() != 0) {
+        rec.breather = &breather;
+        breather.start(platform::monotonicNs());
+      }
       fw::LoopHooks hooks;
       hooks.after_tick = &Recorder::hook;
       hooks.ctx = &rec;
       hooks.stop = &g_stop;
+      const long cs0 = involuntarySwitches();
       ran = fw::runLoop(*app, *clock, ticks, paced, hooks);
+      nivcsw = involuntarySwitches() - cs0;
+      control_cpu_seen = sched_getcpu();
+      loop_done.store(true);
     });
+    // Progress of long timing runs, from this (non-RT) thread on the other core.
+    if (timing && !o.no_rt) platform::pinToCpu(otherCpu(o.cpu));
+    if (timing && ticks >= 10000) {
+      uint64_t next = ticks / 10;
+      const int64_t t_start = platform::monotonicNs();
+      while (!loop_done.load()) {
+        platform::sleepUntil(platform::monotonicNs() + 100000000);
+        const uint64_t p = rec.progress.load(std::memory_order_relaxed);
+        if (p >= next && !loop_done.load()) {
+          std::fprintf(stderr, "omnileap-fw: --timing %3llu %% (%llu of %llu ticks, %.0f s)\n",
+                       (unsigned long long)(p * 100 / ticks), (unsigned long long)p, (unsigned long long)ticks,
+                       double(platform::monotonicNs() - t_start) * 1e-9);
+          while (next <= p) next += ticks / 10;
+        }
+      }
+    }
     control.join();
+  }
+  const CpuLost lost1 = cpuLost(o.cpu);
+  if (!paced && timing) {
+    if (fifo && rec.breather)
+      throttle_note = "RT throttling avoided: SCHED_FIFO, 1 ms pause after every " +
+                      std::to_string(breather.runNs() / 1000) + " us of loop (" + std::to_string(breather.pauses()) +
+                      " pauses, between ticks, outside the measurement; limit " +
+                      (bw.known ? std::to_string(bw.runtime_us) + " of " + std::to_string(bw.period_us) + " us"
+                                : std::string("unknown, kernel default assumed")) +
+                      ")";
+    else if (fifo)
+      throttle_note = "RT throttling: none on this kernel (sched_rt_runtime_us = -1), no pauses";
+    else
+      throttle_note = "RT throttling: not applicable, SCHED_OTHER (no FIFO: see warnings), no pauses";
+  } else if (timing) {
+    throttle_note = std::string("RT throttling: not reached, the paced loop sleeps between ticks (") +
+                    (fifo ? "SCHED_FIFO" : "SCHED_OTHER") + ")";
   }
   if (stress.joinable()) {
     stress_stop.store(true);
@@ -549,10 +684,25 @@ int main(int argc, char** argv) {
     s.readStage(i, ss);
     sr.overruns = ss.overruns;
     sr.skipped = ss.skipped;
-    sr.s = fwtool::summarize(rec.stage[i]);
+    sr.max_tick = rec.stage_max_tick[i];
+    sr.s = fwtool::summarize(rec.stage[i], &sr.hist);
     r.stages.push_back(sr);
   }
-  r.tick = fwtool::summarize(rec.tick);
+  r.tick = fwtool::summarize(rec.tick, &r.tick_hist);
+  r.tick_max_tick = rec.tick_max_tick;
+  r.probe = fwtool::summarize(rec.probe, &r.probe_hist);
+  r.probe_max_tick = rec.probe_max_tick;
+  r.throttle = throttle_note;
+  r.placement = "control thread on CPU " + std::to_string(control_cpu_seen) +
+                (pinned ? " (pinned to " + std::to_string(o.cpu) + ")" : " (NOT pinned)") + ", " +
+                (fifo ? "SCHED_FIFO " + std::to_string(priority) : std::string("SCHED_OTHER")) +
+                (o.stress ? "; --stress busy thread on CPU " + std::to_string(stress_cpu.load()) : std::string("")) +
+                (o.stress && stress_cpu.load() == control_cpu_seen ? " (SAME CORE: not what --stress means)" : "");
+  r.involuntary_switches = nivcsw;
+  if (lost0.steal_ms >= 0 && lost1.steal_ms >= 0) {
+    r.steal_ms = lost1.steal_ms - lost0.steal_ms;
+    r.irq_ms = lost1.irq_ms - lost0.irq_ms;
+  }
   fw::TickStats ts;
   s.readTick(ts);
   r.missed = ts.missed;
@@ -570,7 +720,7 @@ int main(int argc, char** argv) {
     fwtool::PhaseReport pr;
     pr.name = jump::toString(jump::Phase(ph));
     pr.entries = rec.phase_entries[ph];
-    pr.s = fwtool::summarize(rec.control_by_phase[ph]);
+    for (int c = 0; c < Recorder::kCtrlStages; ++c) pr.s[c] = fwtool::summarize(rec.by_phase[c][ph]);
     r.control_phases.push_back(pr);
   }
   r.safe = a.supervisor().safe();

@@ -4,7 +4,7 @@
 // omnileap-fw --sim does (FirmwareApp on five in-process CAN buses, its
 // start-up sequence, the
 // built-in model behind hil/emulator, the traffic/CSV log rings), and runs
-// 10,000 ticks of every stage (can_rx, control, safety, can_tx, log,
+// 10,000 ticks of every stage (can_rx, estimate, plan, control, safety, can_tx, log,
 // monitor) with a repeating jump program; the allocation counter must not
 // move, and every jump phase must have been run. Eigen's runtime guard is
 // off for the same span too (check build: its assertion is live).
