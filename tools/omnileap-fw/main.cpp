@@ -583,12 +583,15 @@ int main(int argc, char** argv) {
   platform::RtBreather breather(platform::breatheRunNs(bw, kPauseNs, 0.9), kPauseNs);
   std::string throttle_note;
   const CpuLost lost0 = cpuLost(o.cpu);
+  // The stress load is started from this (unpinned, SCHED_OTHER) thread: a
+  // thread spawned by the pinned control thread would inherit its one-CPU
+  // affinity and could not be moved to the other core.
+  if (o.stress) stress = std::thread(busyLoop, &stress_stop, otherCpu(o.cpu), &stress_cpu);
   {
     // The control loop runs on its own thread so the process's main thread
     // (and its default policy) is left alone.
     std::thread control([&] {
       warnings = setupRealtime(o, priority, &fifo, &pinned);
-      if (o.stress) stress = std::thread(busyLoop, &stress_stop, otherCpu(o.cpu), &stress_cpu);
       if (!paced && fifo && breather.runNs() != 0) {
         rec.breather = &breather;
         breather.start(platform::monotonicNs());

@@ -67,7 +67,8 @@ PY
     local names; names=$(head -1 "$out/$name.dat" | cut -d' ' -f3-)
     local plot="" i=2
     for n in $names; do
-      plot+="${plot:+, }'$out/$name.dat' using 1:(\$$i>0?\$$i:NaN) with steps lw 2 title '$n'"
+      local dt=1; [ $i -gt 9 ] && dt=2  # the default palette has 8 colours: dash the rest
+      plot+="${plot:+, }'$out/$name.dat' using 1:(\$$i>0?\$$i:NaN) with steps lw 2 dt $dt title '$n'"
       i=$((i + 1))
     done
     gnuplot <<GP || echo "timing_report.sh: gnuplot failed for $name" >&2
