@@ -55,6 +55,8 @@ Run length:
   --ticks N               ticks to run (default: --sim until the program is done + 1.5 s,
                           or 3000 without a program; hardware: until Ctrl-C)
   --fast                  (--sim) back to back instead of at the real 1 kHz
+  --startup-hold N        ticks of the start-up's zero-torque hold (default: the config's, 5 with
+                          --sim); a model that starts standing (omnileap-robot-emu) needs a short one
 Logging (written by a non-real-time thread through lock-free rings):
   --log-can FILE          candump -l format log of every frame sent (T) and received (R)
   --log-csv FILE          CSV of the firmware state at 1 kHz
@@ -134,6 +136,7 @@ struct Options {
   int cpu = config::kTiming.control_cpu;
   bool no_rt = false;
   bool tsc = false;
+  int startup_hold = -1;  // -1: config (5 for --sim)
 };
 
 Options parseArgs(int argc, char** argv) {
@@ -165,6 +168,8 @@ Options parseArgs(int argc, char** argv) {
       o.dwell = parseReal(a, value(), 0.0, 60.0);
     } else if (a == "--ticks") {
       o.ticks = parseCount(a, value(), 1, 1000000000LL);
+    } else if (a == "--startup-hold") {
+      o.startup_hold = int(parseCount(a, value(), 1, 100000));
     } else if (a == "--fast") {
       o.fast = true;
     } else if (a == "--log-can") {
@@ -528,6 +533,7 @@ int main(int argc, char** argv) {
     // stand-up and settle run as on the robot.
     cfg.startup.hold_ticks = 5;
   }
+  if (o.startup_hold > 0) cfg.startup.hold_ticks = o.startup_hold;
   cfg.log_frames = !o.log_can.empty();
   cfg.log_rows = !o.log_csv.empty();
   fwtool::Logger logger(rings, bus_names);
@@ -734,7 +740,12 @@ int main(int argc, char** argv) {
     std::string err;
     if (!fwtool::writeJson(r, o.json, err)) fail(err);
   }
-  if (a.mode() != fw::AppMode::kRun) return 1;
+  // A run shorter than the start-up sequence (~2.3 s on the model) is not a
+  // failure, but the controller stages were never measured doing work.
+  if (a.mode() == fw::AppMode::kStartup)
+    std::printf("note: still in start-up after %llu ticks: estimate/plan/control never ran their controllers\n",
+                (unsigned long long)ran);
+  if (a.mode() == fw::AppMode::kFailed) return 1;
   const auto over = fwtool::overBudget(r);
   if (!over.empty()) {
     std::string names;

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# omnileap-fw on SLCAN, end to end on this host (no VM, no CAN hardware):
+# omnileap-robot-emu --slcan-pty runs the built-in model behind five emulated
+# SLCAN USB-CAN adapters on pseudo-terminals; omnileap-fw --slcan opens the
+# five pty slaves as its buses 0..4 and runs start-up, stand and one jump at
+# the real 1 kHz. Checks: the firmware exits 0 with one jump started and
+# landed, and its candump-format log has frames sent (T) and received (R) on
+# all five buses, including enter-motor-mode frames and IMU frames.
+# Not part of "make test" (~6 s of real time). From the repository root:
+#
+#   bash tests/vm/fw_on_slcan.sh [--help] [--bin DIR]
+#
+# --bin DIR: where omnileap-fw and omnileap-robot-emu are (default build/bin).
+# Exit 0 = pass, 1 = fail, 2 = usage, 77 = skipped (reason on the last line).
+set -u
+bin=build/bin
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --help|-h) sed -n 2,15p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --bin) bin=${2:?--bin needs a directory}; shift 2 ;;
+    *) echo "fw_on_slcan.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
+  esac
+done
+for b in omnileap-fw omnileap-robot-emu; do
+  [ -x "$bin/$b" ] || { echo "skipped: $bin/$b not built (make $bin/$b)"; exit 77; }
+done
+tmp=$(mktemp -d)
+emu_pid=
+cleanup() { [ -n "$emu_pid" ] && kill "$emu_pid" 2>/dev/null; wait 2>/dev/null; rm -rf "$tmp"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$bin/omnileap-robot-emu" --slcan-pty > "$tmp/emu.out" 2> "$tmp/emu.err" &
+emu_pid=$!
+for _ in $(seq 100); do grep -q '^ready' "$tmp/emu.out" && break; sleep 0.05; done
+grep -q '^ready' "$tmp/emu.out" || { cat "$tmp/emu.err"; fail "robot emulator did not come up"; }
+ptys=$(awk '/^slcan /{printf "%s%s", sep, $3; sep=","}' "$tmp/emu.out")
+echo "robot emulator on $ptys"
+
+"$bin/omnileap-fw" --slcan "$ptys" --startup-hold 5 --program "0:0.1" --ticks 5000 --log-can "$tmp/fw.log" \
+  > "$tmp/fw.out" 2> "$tmp/fw.err"
+rc=$?
+cat "$tmp/fw.out"
+[ $rc -eq 0 ] || { cat "$tmp/fw.err"; fail "omnileap-fw --slcan exited $rc"; }
+grep -q "jumps issued 1, started 1, landed 1" "$tmp/fw.out" || fail "not exactly one jump started and landed"
+grep -q "mode run" "$tmp/fw.out" || fail "firmware not in run mode at the end"
+# candump -l lines: (time) IFNAME ID#DATA DIR
+[ -s "$tmp/fw.log" ] || fail "empty CAN log"
+bad=$(grep -cvE '^\([0-9]+\.[0-9]{6}\) [A-Za-z0-9_]+ [0-9A-F]{3,8}#[0-9A-F]* [TR]$' "$tmp/fw.log")
+[ "$bad" -eq 0 ] || { grep -vE '^\([0-9]+\.[0-9]{6}\) [A-Za-z0-9_]+ [0-9A-F]{3,8}#[0-9A-F]* [TR]$' "$tmp/fw.log" | head -3; fail "$bad lines of the log are not candump format"; }
+for b in 0 1 2 3; do
+  grep -q "slcan$b [0-9A-F]*#[0-9A-F]* T$" "$tmp/fw.log" || fail "no frame sent on bus $b"
+  grep -q "slcan$b [0-9A-F]*#[0-9A-F]* R$" "$tmp/fw.log" || fail "no reply received on bus $b"
+  grep -q "slcan$b [0-9A-F]*#FFFFFFFFFFFFFFFC T$" "$tmp/fw.log" || fail "no enter-motor-mode frame on bus $b"
+done
+grep -q "slcan4 [0-9A-F]*#[0-9A-F]* R$" "$tmp/fw.log" || fail "no IMU frame received on bus 4"
+kill "$emu_pid" 2>/dev/null; wait "$emu_pid" 2>/dev/null; emu_pid=
+echo "fw_on_slcan: ok ($(wc -l < "$tmp/fw.log") frames logged)"

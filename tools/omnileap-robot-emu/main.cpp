@@ -1,0 +1,195 @@
+// omnileap-robot-emu: the built-in robot (hil/sim's model behind
+// hil/emulator's ActuatorEmulator: 12 motor boards + the IMU) on real buses,
+// as a separate process, so the firmware binary can be run unchanged
+// against it: on SocketCAN interfaces (vcan in a VM) or on SLCAN adapters
+// emulated on pseudo-terminals (one pty per bus; the firmware opens the
+// slave side with --slcan). Paced at 1 kHz on CLOCK_MONOTONIC.
+#include <signal.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drivers/can/can_filter.hpp"
+#include "drivers/can/socketcan_bus.hpp"
+#include "hil/emulator/actuator_emulator.hpp"
+#include "hil/emulator/slcan_adapter_emulator.hpp"
+#include "omnileap_config.hpp"
+#include "platform/clock.hpp"
+#include "platform/realtime.hpp"
+
+using namespace omnileap;
+
+namespace {
+
+const char* kUsage = R"(usage: omnileap-robot-emu --can IF0,IF1,IF2,IF3,IF4 [--ticks N] [--quiet]
+       omnileap-robot-emu --slcan-pty [--ticks N] [--quiet]
+
+The built-in Mini Cheetah model (hil/sim) behind emulated motor boards and
+IMU (hil/emulator) on real buses, paced at 1 kHz, for running omnileap-fw
+unchanged against it as a second process.
+
+  --can IF0,...,IF4   SocketCAN interfaces of buses 0..3 (motors) and 4 (IMU)
+  --slcan-pty         five emulated SLCAN adapters on pseudo-terminals; prints
+                      "slcan BUS PATH" for each on stdout, then "ready"; pass the
+                      paths to omnileap-fw --slcan P0,P1,P2,P3,P4
+  --ticks N           stop after N ms (default: until SIGINT/SIGTERM)
+  --quiet             no summary at the end
+  --help              this text
+At exit: a summary (model ticks, frames per bus, motors in motor mode, body
+height). Exit 0 ok, 1 a bus could not be opened, 2 bad usage.
+)";
+
+[[noreturn]] void usageError(const std::string& m) {
+  std::fprintf(stderr, "omnileap-robot-emu: %s (try --help)\n", m.c_str());
+  std::exit(2);
+}
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop.store(true); }
+
+// The model side of one emulated SLCAN adapter as a CanBus: what the host
+// (the firmware) transmitted arrives here, what the model sends goes to it.
+class SlcanModelSide final : public can::CanBus {
+ public:
+  explicit SlcanModelSide(hil::SlcanAdapterEmulator& a, const char* name) : a_(a) {
+    std::snprintf(name_, sizeof name_, "%s", name);
+  }
+  can::Status send(const can::CanFrame& f) override { return a_.canSend(f) ? can::Status::kOk : can::Status::kTxFull; }
+  bool receive(can::CanFrame& f) override { return a_.canReceive(f); }
+  can::PollResult poll(int64_t, int64_t) override { return can::PollResult::kReady; }
+  const char* name() const override { return name_; }
+
+ private:
+  hil::SlcanAdapterEmulator& a_;
+  char name_[64];
+};
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  size_t p = 0;
+  for (;;) {
+    const size_t q = s.find(',', p);
+    out.push_back(s.substr(p, q == std::string::npos ? std::string::npos : q - p));
+    if (q == std::string::npos) break;
+    p = q + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> ifs;
+  bool slcan = false, quiet = false;
+  long long max_ticks = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--can") {
+      if (i + 1 >= argc) usageError("--can needs a list of interfaces");
+      ifs = splitList(argv[++i]);
+    } else if (a == "--slcan-pty") {
+      slcan = true;
+    } else if (a == "--ticks") {
+      if (i + 1 >= argc) usageError("--ticks needs a value");
+      char* end = nullptr;
+      max_ticks = std::strtoll(argv[++i], &end, 10);
+      if (!*argv[i] || *end || max_ticks < 1) usageError(std::string("--ticks takes a whole number >= 1, not '") + argv[i] + "'");
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else {
+      usageError("unknown option '" + a + "'");
+    }
+  }
+  if (slcan == !ifs.empty()) usageError("choose one of --can IF0,...,IF4 or --slcan-pty");
+  if (!ifs.empty() && ifs.size() != size_t(hil::kEmuBuses))
+    usageError("--can needs " + std::to_string(hil::kEmuBuses) + " interfaces (4 motor buses + the IMU bus)");
+  for (const auto& n : ifs)
+    if (n.empty()) usageError("empty name in the interface list");
+
+  can::CanBus* buses[hil::kEmuBuses] = {};
+  std::vector<std::unique_ptr<can::SocketCanBus>> sockets;
+  std::vector<std::unique_ptr<hil::SlcanAdapterEmulator>> adapters;
+  std::vector<std::unique_ptr<SlcanModelSide>> sides;
+  if (!ifs.empty()) {
+    for (int b = 0; b < hil::kEmuBuses; ++b) {
+      auto s = std::make_unique<can::SocketCanBus>(ifs[size_t(b)].c_str(), can::FilterList::all());
+      if (s->open() != can::Status::kOk) {
+        std::fprintf(stderr, "omnileap-robot-emu: cannot open %s (bus %d): %s\n", ifs[size_t(b)].c_str(), b,
+                     s->lastError());
+        return 1;
+      }
+      buses[b] = s.get();
+      sockets.push_back(std::move(s));
+    }
+  } else {
+    for (int b = 0; b < hil::kEmuBuses; ++b) {
+      auto a = std::make_unique<hil::SlcanAdapterEmulator>();
+      if (!a->start()) {
+        std::fprintf(stderr, "omnileap-robot-emu: pty for bus %d: %s\n", b, a->error());
+        return 1;
+      }
+      std::printf("slcan %d %s\n", b, a->slavePath());
+      sides.push_back(std::make_unique<SlcanModelSide>(*a, a->slavePath()));
+      buses[b] = sides.back().get();
+      adapters.push_back(std::move(a));
+    }
+  }
+  // Real time like the robot's boards: SCHED_FIFO 70 (below the firmware's
+  // 80) on the core the firmware does not use, so a loaded host does not
+  // delay the replies past the firmware's watchdogs. Warn and go on otherwise.
+  {
+    const platform::RtResult p = platform::pinToCpu(config::kTiming.nonrt_cpu);
+    if (!p.ok) std::fprintf(stderr, "omnileap-robot-emu: %s\n", p.message);
+    const platform::RtResult f = platform::setFifoPriority(70);
+    if (!f.ok) std::fprintf(stderr, "omnileap-robot-emu: %s\n", f.message);
+  }
+  std::printf("ready\n");
+  std::fflush(stdout);
+  signal(SIGINT, onSignal);
+  signal(SIGTERM, onSignal);
+
+  static hil::RobotSimulator sim;
+  sim.resetStanding();
+  const dyn::RobotState standing = sim.truth();
+  hil::ActuatorEmulator emu(sim, buses);
+  int64_t next = platform::monotonicNs();
+  long long n = 0;
+  bool powered = false;
+  while (!g_stop.load() && (max_ticks == 0 || n < max_ticks)) {
+    for (auto& a : adapters) a->pump();  // host bytes -> frames, queued frames -> host
+    // Until the firmware's first frame the robot is held as placed (as the
+    // in-process --sim model is, which starts with the firmware): the
+    // firmware process takes a while to start, and a standing model with its
+    // motors off would have collapsed by then.
+    if (!powered) {
+      for (int j = 0; j < kNumJoints; ++j)
+        powered = powered || emu.counters(j).specials > 0 || emu.counters(j).commands > 0;
+      if (!powered) sim.reset(standing);
+    }
+    emu.tick(1e-3);
+    for (auto& a : adapters) a->pump();
+    next += 1000000;
+    platform::sleepUntil(next);
+    ++n;
+  }
+  if (!quiet) {
+    int in_mode = 0;
+    uint32_t cmds = 0;
+    for (int j = 0; j < kNumJoints; ++j) {
+      in_mode += emu.motorMode(j) ? 1 : 0;
+      cmds += emu.counters(j).commands;
+    }
+    std::printf("omnileap-robot-emu: %lld ticks, %d of 12 motors in motor mode, %u command frames, body height %.3f m\n",
+                n, in_mode, cmds, sim.truth().position.z());
+  }
+  return 0;
+}
