@@ -39,12 +39,17 @@ struct TimingParams {
   int64_t stack_prefault_bytes; // stack touched at start-up so no page fault hits the loop
 };
 
-// Measured on the shared, loaded 2-core development VM (omnileap-fw --timing,
-// SCHED_FIFO 80): medians can_rx 0.4 us, control 1.4 us (5.9 us on the WBC
-// ticks), safety 0.15 us, can_tx 0.45 us, log 0.04 us; the maxima are set by
-// preemption of the VM (100-350 us spikes). Budgets are worst-case
-// allowances: roughly the measured max on that machine, summing to 700 us
-// with 300 us of the tick kept free for the model/OS/logger wake-ups.
+// Budgets are allowances for the code's own worst case, with room, not the
+// VM's preemption spikes. Measured (omnileap-fw --timing 1000000 --stress,
+// SCHED_FIFO 80, pinned, other core loaded, shared VM at load ~11): median /
+// p99.9 can_rx 0.39 / 4.9 us, estimate 0.34 / 4.1 us (Kalman filter), plan
+// 0.04 / 1.4 us (the min-jerk solve at PUSH entry is in its tail), control
+// 1.2 / 31 us (5.9 us median on the 500 Hz WBC ticks), safety 0.14 / 0.8 us,
+// can_tx 0.47 / 5.1 us, log 0.04 / 0.2 us. Every stage's max on that
+// machine (136-611 us) comes from the VM (the same spikes hit a fixed
+// 0.5 us probe; firmware/README.md), so the budgets were not raised to
+// cover them. They sum to 700 us per tick, 300 us kept free for the model,
+// the OS and the logger's wake-ups.
 inline constexpr TimingParams kTiming{
     1000000,  // period 1 ms
     300000,   // margin
