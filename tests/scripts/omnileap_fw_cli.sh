@@ -78,6 +78,23 @@ done
 "$BIN" --bogus 2>&1 | grep -q "unknown option '--bogus'" || fail "--bogus message"
 "$BIN" --sim --program "0:abc" 2>&1 | grep -q "jump 1" || fail "--program message does not name the jump"
 
+# The robot emulator's command line (tools/omnileap-robot-emu), when built.
+EMU=${OMNILEAP_BIN:-build/bin}/omnileap-robot-emu
+if [ -x "$EMU" ]; then
+  "$EMU" --help | grep -q -- "--slcan-pty" || fail "omnileap-robot-emu --help"
+  for args in "" "--bogus" "--can vcan0" "--slcan-pty --ticks 0" "--can a,b,c,d,e --slcan-pty"; do
+    # shellcheck disable=SC2086
+    "$EMU" $args >"$tmp/o" 2>"$tmp/e"; erc=$?
+    [ $erc -eq 2 ] || fail "omnileap-robot-emu '$args' exited $erc, not 2"
+    [ -s "$tmp/e" ] || fail "omnileap-robot-emu '$args' printed no message"
+  done
+  # Five SLCAN ptys for 20 ms: their paths, "ready", and a summary.
+  "$EMU" --slcan-pty --ticks 20 >"$tmp/o" 2>"$tmp/e" || { cat "$tmp/e"; fail "omnileap-robot-emu --slcan-pty --ticks 20"; }
+  [ "$(grep -c '^slcan [0-4] /dev/' "$tmp/o")" -eq 5 ] || fail "robot emulator did not list 5 ptys"
+  grep -q "^ready" "$tmp/o" || fail "robot emulator did not print ready"
+  grep -q "20 ticks, 0 of 12 motors in motor mode" "$tmp/o" || fail "robot emulator summary"
+fi
+
 # A SocketCAN interface that does not exist here: a clear message naming it.
 if ip link show vcan0 >/dev/null 2>&1; then
   echo "vcan0 exists on this host: cannot check the missing-interface message"; exit 77
