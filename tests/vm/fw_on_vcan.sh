@@ -83,7 +83,10 @@ timeout 900 qemu-system-x86_64 -accel tcg -cpu max -smp 2 -m 512 -nographic -no-
   -append "console=ttyS0 quiet panic=-1" > "$w/vm.log" 2>&1
 tr -d '\r' < "$w/vm.log" | grep -E 'omnileap|VMRESULT|VMLOG|warning' | grep -v '^\s*$'
 log=$(tr -d '\r' < "$w/vm.log")
-grep -q '^VMRESULT fw 0$' <<<"$log" || { echo "FAIL: omnileap-fw in the VM did not exit 0; log: $w/vm.log"; exit 1; }
+# The robot emulator's pace under TCG: model ticks done while the firmware ran 6000.
+emu_ticks=$(sed -n 's/^omnileap-robot-emu: \([0-9]*\) ticks.*/\1/p' <<<"$log")
+[ -n "$emu_ticks" ] && echo "robot emulator in the VM: $emu_ticks model ticks during the firmware's 6000 ($((emu_ticks * 100 / 6000)) % of real time)"
+grep -q '^VMRESULT fw 0$' <<<"$log" || { echo "FAIL: omnileap-fw in the VM did not exit 0 (an emulator below ~100 % of real time trips the firmware's 5-tick reply watchdog); log: $w/vm.log"; exit 1; }
 grep -q 'jumps issued 1, started 1, landed 1' <<<"$log" || { echo "FAIL: no jump landed; log: $w/vm.log"; exit 1; }
 grep -q '^VMLOG badlines 0$' <<<"$log" || { echo "FAIL: CAN log not in candump format; log: $w/vm.log"; exit 1; }
 for i in 0 1 2 3; do
