@@ -78,6 +78,12 @@ __attribute__((always_inline)) inline double hmax(V4 v) {
   const double a = v[0] > v[1] ? v[0] : v[1], b = v[2] > v[3] ? v[2] : v[3];
   return a > b ? a : b;
 }
+// {sum a0, sum a1, sum a2, sum a3}, each summed as (x0 + x1) + (x2 + x3).
+__attribute__((always_inline)) inline V4 hsum4(V4 a0, V4 a1, V4 a2, V4 a3) {
+  const V4 t0 = __builtin_shuffle(a0, a1, I4{0, 4, 2, 6}) + __builtin_shuffle(a0, a1, I4{1, 5, 3, 7});
+  const V4 t1 = __builtin_shuffle(a2, a3, I4{0, 4, 2, 6}) + __builtin_shuffle(a2, a3, I4{1, 5, 3, 7});
+  return __builtin_shuffle(t0, t1, I4{0, 1, 4, 5}) + __builtin_shuffle(t0, t1, I4{2, 3, 6, 7});
+}
 // |v|_inf of an N-vector, in blocks.
 template <int N>
 __attribute__((always_inline)) inline double maxAbsBlocks(const double* v) {
@@ -231,6 +237,7 @@ QpStatus DenseQpSolver<N, M>::checkInput(const QpProblem<N, M>& p) {
     }
   });
   std::memset(row_state_, 0, sizeof row_state_);
+  std::memset(u_, 0, sizeof u_);  // read (times r = 0) past q by the block update
   n_skipped_ = 0;
   if (!detail::allLanes(finite)) return QpStatus::kBadInput;
   if (!detail::allLanes(ordered)) return QpStatus::kBadInput;
@@ -468,16 +475,26 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
   double r[N];
   bool first = true;
   for (;;) {
-    // d = J'n (one dot product per column of J); slack of the row at x.
-    detail::staticFor<0, N>([&](auto jc) __attribute__((always_inline)) {
-      constexpr int j = decltype(jc)::value;
-      const double* col = J_.data() + N * j;
-      V4 acc = nb[0] * detail::loadBlock<N, 0>(col);
-      detail::staticFor<1, NB>([&](auto bc) __attribute__((always_inline)) {
-        constexpr int b = decltype(bc)::value;
-        acc += nb[b] * detail::loadBlock<N, b>(col);
+    // d = J'n (one dot product per column of J, four at a time); slack of
+    // the row at x.
+    detail::staticFor<0, NB>([&](auto dbc) __attribute__((always_inline)) {
+      constexpr int db = decltype(dbc)::value;
+      V4 acc[4];
+      detail::staticFor<0, 4>([&](auto lc) __attribute__((always_inline)) {
+        constexpr int j = 4 * db + decltype(lc)::value;
+        if constexpr (j < N) {
+          const double* col = J_.data() + N * j;
+          V4 a = nb[0] * detail::loadBlock<N, 0>(col);
+          detail::staticFor<1, NB>([&](auto bc) __attribute__((always_inline)) {
+            constexpr int b = decltype(bc)::value;
+            a += nb[b] * detail::loadBlock<N, b>(col);
+          });
+          acc[decltype(lc)::value] = a;
+        } else {
+          acc[decltype(lc)::value] = V4{};
+        }
       });
-      d(j) = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+      detail::storeBlock<N, db>(detail::hsum4(acc[0], acc[1], acc[2], acc[3]), d.data());
     });
     double nx;
     {
@@ -573,7 +590,14 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
     ++iter_;
     const double t = t2 <= t1 ? t2 : t1;
     if (!dependent) x += t * z;
-    for (int k = 0; k < q_; ++k) u_[k] -= t * r[k];
+    {
+      // r is 0 from row q on, so whole blocks leave u(q ..) unchanged.
+      const V4 tv = detail::splat(t);
+      detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int b = decltype(bc)::value;
+        detail::storeBlock<N, b>(detail::loadBlock<N, b>(u_) - tv * detail::loadBlock<N, b>(r), u_);
+      });
+    }
     u_new += t;
     if (t2 <= t1) {
       u_[q_] = u_new;
@@ -596,13 +620,18 @@ int DenseQpSolver<N, M>::mostViolated(const QpProblem<N, M>& p, const VecN& x, i
     // by |a|_1 so that scaled copies of a row rank alike; 0 when satisfied or
     // not free. pos(v) = v + |v| is twice the positive part.
     V4 ax[MB] = {};  // local: stays in registers
-    for (int j = 0; j < N; ++j) {
+    auto column = [&](int j) __attribute__((always_inline)) {
       const V4 xj = detail::splat(x(j));
       const double* col = p.A.data() + M * j;
       detail::staticFor<0, MB>([&](auto bc) __attribute__((always_inline)) {
         constexpr int b = decltype(bc)::value;
         ax[b] += xj * detail::loadBlock<M, b>(col);
       });
+    };
+    if constexpr (N <= kUnrollMax) {
+      detail::staticFor<0, N>([&](auto jc) __attribute__((always_inline)) { column(decltype(jc)::value); });
+    } else {
+      for (int j = 0; j < N; ++j) column(j);
     }
     const double tx = kFeasTol * detail::maxAbsBlocks<N>(x.data());
     double score[4 * MB];

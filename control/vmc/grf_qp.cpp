@@ -55,55 +55,68 @@ void setGrfBounds(const GrfQpWeights& w, const bool contact[4], GrfQpProblem& p)
 
 void setGrfCost(const GrfQpWeights& w, const Mat3& R, const Vec3 r_world[4], const Mat3 J_body[4],
                 const bool contact[4], const Vec6& N, GrfQpProblem& p) {
-  // S_i = [r_i]x; P_i = Qm S_i (rows scaled). Block (i, j) of M'QM is
-  // Qf + S_i' Qm S_j = Qf - S_i P_j (S' = -S).
-  Mat3 S[4], P[4];
-  for (int i = 0; i < 4; ++i) {
-    S[i] = skew(r_world[i]);
-    P[i] = w.Q_moment.asDiagonal() * S[i];
-  }
-  const Vec3 qf2 = 2.0 * w.Q_force;
-  const Vec3 QfNf = w.Q_force.cwiseProduct(N.head<3>());
-  const Vec3 QmNm = w.Q_moment.cwiseProduct(N.tail<3>());
-  Mat3 blk, K;
+  // Block (i, j) of M'QM is Qf + S_i' Qm S_j, S_i = [r_i]x. Written out
+  // entry by entry (S has six nonzeros; the 3x3 products through Eigen were
+  // most of this function's cost): with columns s0 = (0, z, -y),
+  // s1 = (-z, 0, x), s2 = (y, -x, 0) of S, entry (a, b) is s_a(r_i)' Qm s_b(r_j).
+  // Every block of H is written (no stale entries when the contact pattern
+  // changes); block (j, i) is the exact transpose of block (i, j), and a
+  // diagonal block's upper triangle is copied from its lower one, so H is
+  // exactly symmetric.
+  const double qx = w.Q_moment.x(), qy = w.Q_moment.y(), qz = w.Q_moment.z();
+  const double fx = w.Q_force.x(), fy = w.Q_force.y(), fz = w.Q_force.z();
+  double* H = p.H.data();  // column-major 12 x 12
+  auto put = [H](int row, int col, double v) { H[row + 12 * col] = v; };
   for (int i = 0; i < 4; ++i) {
     const int ci = 3 * i;
-    if (!contact[i]) {
-      // Decoupled stand-in (see the header): same optimum, f_i pinned to 0.
-      p.H.block<3, 12>(ci, 0).setZero();
-      p.H.block<12, 3>(0, ci).setZero();
-      p.H.block<3, 3>(ci, ci).diagonal() = qf2;
-      p.g.segment<3>(ci).setZero();
-      continue;
-    }
-    // Diagonal block: 2 (Qf + S_i' Qm S_i + K_i W K_i').
-    K.noalias() = R * J_body[i];
-    blk.noalias() = -S[i] * P[i];
-    blk.diagonal() += w.Q_force;
-    blk.noalias() += K * w.R_torque.asDiagonal() * K.transpose();
-    p.H.block<3, 3>(ci, ci) = 2.0 * blk;
-    for (int j = i + 1; j < 4; ++j) {
-      if (!contact[j]) continue;
+    const double xi = r_world[i].x(), yi = r_world[i].y(), zi = r_world[i].z();
+    for (int j = i; j < 4; ++j) {
       const int cj = 3 * j;
-      blk.noalias() = -S[i] * P[j];
-      blk.diagonal() += w.Q_force;
-      p.H.block<3, 3>(ci, cj) = 2.0 * blk;
-      p.H.block<3, 3>(cj, ci) = 2.0 * blk.transpose();
+      double B[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+      if (contact[i] && contact[j]) {
+        const double xj = r_world[j].x(), yj = r_world[j].y(), zj = r_world[j].z();
+        B[0][0] = fx + qy * (zi * zj) + qz * (yi * yj);
+        B[1][1] = fy + qx * (zi * zj) + qz * (xi * xj);
+        B[2][2] = fz + qx * (yi * yj) + qy * (xi * xj);
+        B[0][1] = -qz * (yi * xj);
+        B[1][0] = -qz * (xi * yj);
+        B[0][2] = -qy * (zi * xj);
+        B[2][0] = -qy * (xi * zj);
+        B[1][2] = -qx * (zi * yj);
+        B[2][1] = -qx * (yi * zj);
+        if (i == j) {
+          // + K W K', K = R J_i (torque weights in joint space).
+          const Mat3 K = R * J_body[i];
+          const Vec3& wr = w.R_torque;
+          for (int a = 0; a < 3; ++a)
+            for (int c = 0; c <= a; ++c)
+              B[a][c] += K(a, 0) * wr.x() * K(c, 0) + K(a, 1) * wr.y() * K(c, 1) + K(a, 2) * wr.z() * K(c, 2);
+          B[0][1] = B[1][0];
+          B[0][2] = B[2][0];
+          B[1][2] = B[2][1];
+        }
+      } else if (i == j) {
+        // Decoupled stand-in for a swing foot (see the header).
+        B[0][0] = fx;
+        B[1][1] = fy;
+        B[2][2] = fz;
+      }
+      for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 3; ++c) {
+          const double v = 2.0 * B[a][c];
+          put(ci + a, cj + c, v);
+          if (j != i) put(cj + c, ci + a, v);
+        }
     }
-    // g_i = -2 (Qf Nf + S_i' Qm Nm) = -2 (Qf Nf + (Qm Nm) x r_i).
-    p.g.segment<3>(ci) = -2.0 * (QfNf + QmNm.cross(r_world[i]));
   }
-  // The off-diagonal blocks are exact transposes of each other. A diagonal
-  // block is symmetric in exact arithmetic (S' Qm S and K W K') but its two
-  // triangles are rounded differently: make it exactly symmetric.
+  // g_i = -2 (Qf Nf + S_i' Qm Nm) = -2 (Qf Nf + (Qm Nm) x r_i); 0 for a swing foot.
+  const Vec3 QfNf = w.Q_force.cwiseProduct(N.head<3>());
+  const Vec3 QmNm = w.Q_moment.cwiseProduct(N.tail<3>());
   for (int i = 0; i < 4; ++i) {
-    if (!contact[i]) continue;
-    auto D = p.H.block<3, 3>(3 * i, 3 * i);
-    const double a = 0.5 * (D(0, 1) + D(1, 0)), b = 0.5 * (D(0, 2) + D(2, 0)),
-                 c = 0.5 * (D(1, 2) + D(2, 1));
-    D(0, 1) = D(1, 0) = a;
-    D(0, 2) = D(2, 0) = b;
-    D(1, 2) = D(2, 1) = c;
+    if (contact[i])
+      p.g.segment<3>(3 * i) = -2.0 * (QfNf + QmNm.cross(r_world[i]));
+    else
+      p.g.segment<3>(3 * i).setZero();
   }
 }
 
