@@ -261,13 +261,25 @@ double forwardAcceleration(const dyn::LinkModel& l, const Motion& ap, const Link
 
 }  // namespace
 
+JointTrig jointTrig(const Vec12& q) {
+  JointTrig t;
+  for (int k = 0; k < kNumLinks; ++k) {
+    t.c[k] = std::cos(q[k]);
+    t.s[k] = std::sin(q[k]);
+  }
+  return t;
+}
+
 void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const Vec12& tau,
                      const Vec3 foot_force_world[4], dyn::VecV& vdot) {
+  forwardDynamics(m, s, jointTrig(s.q), tau, foot_force_world, vdot);
+}
+
+void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const JointTrig& trig, const Vec12& tau,
+                     const Vec3 foot_force_world[4], dyn::VecV& vdot) {
   LinkWork w[kNumLinks];
-  for (int k = 0; k < kNumLinks; ++k) {
-    const double th = -m.link(k).axis_sign * s.q[k];
-    w[k].e = {std::cos(th), std::sin(th)};
-  }
+  // th = -axis_sign q: cos th = cos q, sin th = -axis_sign sin q.
+  for (int k = 0; k < kNumLinks; ++k) w[k].e = {trig.c[k], -m.link(k).axis_sign * trig.s[k]};
   const Motion v0{s.omega_body, s.v_body};
   // Dispatch on the joint axis (x for abad, y for hip and knee here, but
   // read from the model).

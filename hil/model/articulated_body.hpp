@@ -13,6 +13,18 @@ namespace omnileap::hil {
 void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const Vec12& tau,
                      const Vec3 foot_force_world[4], dyn::VecV& vdot);
 
+// cos q and sin q of every joint, for callers that need them elsewhere too
+// (the simulator's contact kinematics): one sincos per joint per step.
+struct JointTrig {
+  double c[dyn::kNumLinks];
+  double s[dyn::kNumLinks];
+};
+JointTrig jointTrig(const Vec12& q);
+// The same as above with the joint angles' cos/sin supplied (trig must be
+// jointTrig(s.q)).
+void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const JointTrig& trig, const Vec12& tau,
+                     const Vec3 foot_force_world[4], dyn::VecV& vdot);
+
 // Semi-implicit Euler: velocities first (v += vdot dt), then positions with
 // the NEW velocities: q += qd dt, position += R v_body dt (R before the
 // step), orientation <- orientation * exp(omega_body dt), renormalised.

@@ -17,10 +17,10 @@ bool commandFinite(const JointCommand& c) {
 // Knee joint in the body frame and its Jacobian w.r.t. (abad, hip, knee):
 // the hip joint sits at (0, side * abad_link, 0) from the abad joint, the
 // knee at hip_link below it along the thigh; the knee angle does not move it.
-void kneePositionAndJacobian(const kin::LegParams& lp, const Vec3& q, Vec3& p_b, Mat3& J) {
+void kneePositionAndJacobian(const kin::LegParams& lp, const JointTrig& trig, int leg, Vec3& p_b, Mat3& J) {
   const auto& g = config::kRobot.leg;
-  const double s0 = std::sin(q[0]), c0 = std::cos(q[0]);
-  const double sh = std::sin(q[1]), ch = std::cos(q[1]);
+  const double s0 = trig.s[3 * leg], c0 = trig.c[3 * leg];
+  const double sh = trig.s[3 * leg + 1], ch = trig.c[3 * leg + 1];
   const double ux = g.hip_link * sh, uy = lp.side * g.abad_link, uz = -g.hip_link * ch;
   const Vec3 r(ux, c0 * uy - s0 * uz, s0 * uy + c0 * uz);  // Rx(q_abad) u
   p_b = lp.abad_location + r;
@@ -28,6 +28,25 @@ void kneePositionAndJacobian(const kin::LegParams& lp, const Vec3& q, Vec3& p_b,
   J << 0.0, dx, 0.0,            //
       -r.z(), -s0 * dz, 0.0,    //
       r.y(), c0 * dz, 0.0;
+}
+
+// Foot relative to the abad joint (body axes) and its Jacobian, the closed
+// form of kin::footPositionAndJacobian with the joint cos/sin the ABA also
+// uses (angle sum for hip + knee): one sincos per joint per physics step.
+void footPositionAndJacobian(const kin::LegParams& p, const JointTrig& trig, int leg, Vec3& pos, Mat3& J) {
+  const int j = 3 * leg;
+  const double s0 = trig.s[j], c0 = trig.c[j];
+  const double sa = trig.s[j + 1], ca = trig.c[j + 1];
+  const double sb = sa * trig.c[j + 2] + ca * trig.s[j + 2], cb = ca * trig.c[j + 2] - sa * trig.s[j + 2];
+  const double d = p.side * p.l1;
+  const double xa = p.l2 * sa + p.l3 * sb;
+  const double za = -p.l2 * ca - p.l3 * cb;
+  pos << xa, c0 * d - s0 * za, s0 * d + c0 * za;
+  const double dx1 = p.l2 * ca + p.l3 * cb, dz1 = xa;
+  const double dx2 = p.l3 * cb, dz2 = p.l3 * sb;
+  J << 0.0, dx1, dx2,                    //
+      -pos[2], -s0 * dz1, -s0 * dz2,     //
+      pos[1], c0 * dz1, c0 * dz2;
 }
 
 // Solves H x = b for the symmetric positive definite mass matrix by an
@@ -200,12 +219,13 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
     report_.foot_in_contact[leg] = false;
     report_.foot_sliding[leg] = false;
   }
+  const JointTrig trig = jointTrig(state_.q);
   if (cfg_.contacts_enabled) {
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      const Vec3 q3 = state_.q.segment<3>(3 * leg), qd3 = state_.qd.segment<3>(3 * leg);
+      const Vec3 qd3 = state_.qd.segment<3>(3 * leg);
       Vec3 p_leg;
       Mat3 J;
-      kin::footPositionAndJacobian(legs_[leg], q3, p_leg, J);
+      footPositionAndJacobian(legs_[leg], trig, leg, p_leg, J);
       const Vec3 p_b = legs_[leg].abad_location + p_leg;
       const Vec3 v_b = state_.v_body + w.cross(p_b) + J * qd3;
       const ContactResult c = groundContact(law_, state_.position + R * p_b, R * v_b,
@@ -239,10 +259,10 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
         if (!knee_state_[leg].in_contact &&
             state_.position.z() + R.row(2).dot(legs_[leg].abad_location) > knee_reach_)
           continue;
-        const Vec3 q3 = state_.q.segment<3>(3 * leg), qd3 = state_.qd.segment<3>(3 * leg);
+        const Vec3 qd3 = state_.qd.segment<3>(3 * leg);
         Vec3 p_b;
         Mat3 J;
-        kneePositionAndJacobian(legs_[leg], q3, p_b, J);
+        kneePositionAndJacobian(legs_[leg], trig, leg, p_b, J);
         const Vec3 p_w = state_.position + R * p_b;
         if (p_w.z() > cfg_.knee_radius && !knee_state_[leg].in_contact) continue;
         const Vec3 v_w = R * (state_.v_body + w.cross(p_b) + J * qd3);
@@ -264,7 +284,7 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
   computeActuators(cmd, h);
 
   dyn::VecV vdot;
-  forwardDynamics(model_, state_, tau_applied_, foot_force, vdot);
+  forwardDynamics(model_, state_, trig, tau_applied_, foot_force, vdot);
   if (body_forces) {
     // ABA only takes foot forces; a fallen robot's trunk/knee forces go in
     // through the mass matrix (vdot is linear in the generalized force).
