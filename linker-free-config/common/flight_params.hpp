@@ -15,7 +15,9 @@ struct FlightParams {
   double foot_width_extra;    // extra lateral foot placement beyond the hip (m)
   // In flight the feet are moved so that the stance the robot re-centres
   // over after touchdown is centred on the commanded landing point: at most
-  // this far (m) from the Raibert placement.
+  // this far (m) from the Raibert placement. 0.04 left 0.25 m forward at
+  // 24 % error on the built-in model; 0.07 brings it to 12 % and keeps
+  // every direction landing (control/jump/README.md).
   double landing_correction_max;
 };
 
@@ -26,7 +28,7 @@ inline constexpr FlightParams kFlight{
     0.08,
     0.06,
     0.0,
-    0.04,
+    0.07,
 };
 
 }  // namespace omnileap::config
