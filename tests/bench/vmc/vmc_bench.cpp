@@ -141,6 +141,20 @@ int main(int argc, char** argv) {
     }));
   }
   run.record("planner_plus_vmc", bench::timeEach(n, plan_and_tick));
+  {
+    // The planner's samples are far from the random states (a random t of
+    // the whole push), so these QPs are much harder than vmc_tick's.
+    double it = 0;
+    int it_max = 0;
+    for (size_t i = 0; i < n; ++i) {
+      plan_and_tick(i);
+      it += out.qp_iterations;
+      it_max = std::max(it_max, out.qp_iterations);
+    }
+    std::printf("planner_plus_vmc QPs: mean %.2f / max %d iterations\n", it / double(n), it_max);
+    run.recordValue("planner_plus_vmc_qp_mean_iterations", it / double(n));
+    run.recordValue("planner_plus_vmc_qp_max_iterations", double(it_max));
+  }
   run.recordValue("vmc_qp_fallback_fraction", double(fallback) / double(n));
   run.recordValue("vmc_qp_mean_iterations", iters / double(n));
   return 0;
