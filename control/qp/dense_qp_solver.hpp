@@ -26,6 +26,12 @@
 
 #include "control/qp/dense_qp.hpp"
 
+// The 4-double vector type below is passed only between always_inline
+// helpers, so the ABI note GCC gives for it on targets without AVX is moot.
+// GCC reports it where the templates are instantiated (the end of the
+// including file), so it stays off there (no push/pop).
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace omnileap::qp {
 
 // Plain loops instead of Eigen reductions: GCC 12 warns (-Werror) inside its
