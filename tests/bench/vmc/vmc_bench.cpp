@@ -8,7 +8,13 @@
 //   vmc_pd_and_build  the VMC's own part before the solve: foot kinematics,
 //                     body PD, desired wrench, H and g (batches of 100)
 //   planner_plus_vmc  plan::plan on a random Table I request + one evaluate
-//                     at a random t + one vmc tick tracking that sample
+//                     at a random t + one vmc tick tracking that sample, the
+//                     body off the sample by the same tracking error (p, v)
+//                     as the vmc_tick states: what the push controller sees
+//   planner_plus_vmc_worst_input  the input with the most QP iterations, repeated
+//   planner_plus_vmc_untracked  the same, but the body at an unrelated
+//                     random state (tens of cm off the sample): demands far
+//                     beyond friction, the solver's hard case
 // vmc_tick and planner_plus_vmc are registered for callgrind counts.
 #include <cstdio>
 #include <random>
@@ -83,6 +89,19 @@ int main(int argc, char** argv) {
     tracked = in[k];
     tracked.ref.p = sample.p;
     tracked.ref.v = sample.v;
+    tracked.ref.a = sample.a;
+    tracked.body.p = sample.p + (in[k].body.p - in[k].ref.p);
+    tracked.body.v = sample.v + (in[k].body.v - in[k].ref.v);
+    vmc.compute(tracked, out);
+    bench::doNotOptimize(out.tau);
+  };
+  auto plan_and_tick_untracked = [&](size_t i) {
+    const size_t k = i % n;
+    plan::plan(req[k], config::kPlanner, traj);
+    plan::evaluate(traj, t_eval[k], sample);
+    tracked = in[k];
+    tracked.ref.p = sample.p;
+    tracked.ref.v = sample.v;
     vmc.compute(tracked, out);
     bench::doNotOptimize(out.tau);
   };
@@ -141,20 +160,37 @@ int main(int argc, char** argv) {
     }));
   }
   run.record("planner_plus_vmc", bench::timeEach(n, plan_and_tick));
-  {
-    // The planner's samples are far from the random states (a random t of
-    // the whole push), so these QPs are much harder than vmc_tick's.
+  run.record("planner_plus_vmc_untracked", bench::timeEach(n, plan_and_tick_untracked));
+  auto iterationStats = [&](const char* name, auto&& f) {
     double it = 0;
     int it_max = 0;
     for (size_t i = 0; i < n; ++i) {
-      plan_and_tick(i);
+      f(i);
       it += out.qp_iterations;
       it_max = std::max(it_max, out.qp_iterations);
     }
-    std::printf("planner_plus_vmc QPs: mean %.2f / max %d iterations\n", it / double(n), it_max);
-    run.recordValue("planner_plus_vmc_qp_mean_iterations", it / double(n));
-    run.recordValue("planner_plus_vmc_qp_max_iterations", double(it_max));
+    std::printf("%s QPs: mean %.2f / max %d iterations\n", name, it / double(n), it_max);
+    run.recordValue(std::string(name) + "_qp_mean_iterations", it / double(n));
+    run.recordValue(std::string(name) + "_qp_max_iterations", double(it_max));
+  };
+  iterationStats("planner_plus_vmc", plan_and_tick);
+  {
+    // The deterministic worst case: the input with the most QP iterations,
+    // repeated. Its median is the cost of the slowest input on an unloaded
+    // core; the max of planner_plus_vmc above is set by preemption of the
+    // shared machine, not by any input.
+    size_t worst = 0;
+    int worst_it = -1;
+    for (size_t i = 0; i < n; ++i) {
+      plan_and_tick(i);
+      if (out.qp_iterations > worst_it) {
+        worst_it = out.qp_iterations;
+        worst = i;
+      }
+    }
+    run.record("planner_plus_vmc_worst_input", bench::timeEach(10000, [&](size_t) { plan_and_tick(worst); }));
   }
+  iterationStats("planner_plus_vmc_untracked", plan_and_tick_untracked);
   run.recordValue("vmc_qp_fallback_fraction", double(fallback) / double(n));
   run.recordValue("vmc_qp_mean_iterations", iters / double(n));
   return 0;
