@@ -10,10 +10,11 @@
 // every joint is revolute about a coordinate axis of its link frame, so a
 // joint rotation only mixes two coordinates (Givens-like updates with the
 // axis a template parameter, instead of 3x3 products with runtime
-// indices), and an articulated inertia is kept as three 3x3 blocks
-// [A B; B^T D] (A, D symmetric) moved to the parent by the closed form of
-// X^T I X (see addToParent). No 6x6 product anywhere. Results equal the
-// generic 6x6 algorithm to rounding (test: ABA vs CRBA + RNEA to 1e-9).
+// indices), and an articulated inertia is kept as [A B; B^T D] with only
+// the 21 distinct numbers (A, D symmetric: 6 each, B: 9), moved to the
+// parent by the closed form of X^T I X (see addToParent). No 6x6 product
+// anywhere. Results equal the textbook 6x6 algorithm to rounding (tests:
+// aba_reference_test to 1e-12, ABA vs CRBA + RNEA to 1e-9).
 #include "hil/model/articulated_body.hpp"
 
 #include <cmath>
@@ -25,6 +26,14 @@ using dyn::kNumLinks;
 namespace {
 
 using M3 = double[3][3];
+
+// A symmetric 3x3 as its 6 distinct entries: 00 11 22 01 02 12.
+struct Sym3 {
+  double d[6];
+  static constexpr int index(int i, int l) { return i == l ? i : i + l + 2; }  // 01 -> 3, 02 -> 4, 12 -> 5
+  double& at(int i, int l) { return d[index(i, l)]; }
+  double at(int i, int l) const { return d[index(i, l)]; }
+};
 
 // E = Rot(AX, th)^T, th = -axis_sign q: parent -> child coordinates mixes
 // the two coordinates J, K other than the axis:
@@ -64,16 +73,17 @@ struct Axis {
       O[row][K] = -e.s * a + e.c * b;
     }
   }
-  // The same for a symmetric block, upper and lower triangle written.
-  static void congruenceSymmetric(const CosSin& e, const M3& M, M3& O) {
+  // The same for a symmetric block: 6 numbers in, 6 out.
+  static void congruenceSymmetric(const CosSin& e, const Sym3& M, Sym3& O) {
     const double c = e.c, s = e.s, cc = c * c, ss = s * s, cs = c * s;
-    const double mjj = M[J][J], mkk = M[K][K], mjk = M[J][K];
-    O[AX][AX] = M[AX][AX];
-    O[AX][J] = O[J][AX] = c * M[AX][J] + s * M[AX][K];
-    O[AX][K] = O[K][AX] = -s * M[AX][J] + c * M[AX][K];
-    O[J][J] = cc * mjj + 2.0 * cs * mjk + ss * mkk;
-    O[K][K] = ss * mjj - 2.0 * cs * mjk + cc * mkk;
-    O[J][K] = O[K][J] = cs * (mkk - mjj) + (cc - ss) * mjk;
+    const double mjj = M.at(J, J), mkk = M.at(K, K), mjk = M.at(J, K);
+    const double maj = M.at(AX, J), mak = M.at(AX, K);
+    O.at(AX, AX) = M.at(AX, AX);
+    O.at(AX, J) = c * maj + s * mak;
+    O.at(AX, K) = -s * maj + c * mak;
+    O.at(J, J) = cc * mjj + 2.0 * cs * mjk + ss * mkk;
+    O.at(K, K) = ss * mjj - 2.0 * cs * mjk + cc * mkk;
+    O.at(J, K) = cs * (mkk - mjj) + (cc - ss) * mjk;
   }
 };
 
@@ -81,29 +91,37 @@ struct Motion {  // [w; v] (motion) or [n; f] (force), as two 3-vectors
   Vec3 w = Vec3::Zero(), v = Vec3::Zero();
 };
 
-// Symmetric 6x6 articulated inertia [A B; B^T D], A and D symmetric.
+// Symmetric 6x6 articulated inertia [A B; B^T D]: A and D kept as their 6
+// distinct entries each (21 numbers in all, not 36), so the rank-1 downdate,
+// the rotation and the shift to the parent never touch a duplicate.
 struct ArtInertia {
-  M3 A, B, D;
+  Sym3 A, D;
+  M3 B;
 
   void setRigid(const spatial::RigidInertia& I) {
-    for (int i = 0; i < 3; ++i)
-      for (int l = 0; l < 3; ++l) {
-        A[i][l] = I.Ibar(i, l);
-        D[i][l] = i == l ? I.m : 0.0;
-      }
+    const Mat3& Ib = I.Ibar;
+    A.d[0] = Ib(0, 0), A.d[1] = Ib(1, 1), A.d[2] = Ib(2, 2);
+    A.d[3] = Ib(0, 1), A.d[4] = Ib(0, 2), A.d[5] = Ib(1, 2);
+    D.d[0] = D.d[1] = D.d[2] = I.m;
+    D.d[3] = D.d[4] = D.d[5] = 0.0;
     const Vec3& h = I.h;  // B = skew(h)
     B[0][0] = 0.0, B[0][1] = -h.z(), B[0][2] = h.y();
     B[1][0] = h.z(), B[1][1] = 0.0, B[1][2] = -h.x();
     B[2][0] = -h.y(), B[2][1] = h.x(), B[2][2] = 0.0;
   }
-  Motion operator*(const Motion& m) const {
+  // I m for an m with no AX component in either half (the c = v x vJ of a
+  // revolute joint about AX): 4 columns of the 6 take part.
+  template <int AX>
+  Motion mulNoAxis(const Motion& m) const {
+    constexpr int J = (AX + 1) % 3, K = (AX + 2) % 3;
+    const double wj = m.w[J], wk = m.w[K], vj = m.v[J], vk = m.v[K];
     Motion r;
-    for (int i = 0; i < 3; ++i) {
-      r.w[i] = A[i][0] * m.w[0] + A[i][1] * m.w[1] + A[i][2] * m.w[2] + B[i][0] * m.v[0] + B[i][1] * m.v[1] +
-               B[i][2] * m.v[2];
-      r.v[i] = B[0][i] * m.w[0] + B[1][i] * m.w[1] + B[2][i] * m.w[2] + D[i][0] * m.v[0] + D[i][1] * m.v[1] +
-               D[i][2] * m.v[2];
-    }
+    r.w[0] = A.at(0, J) * wj + A.at(0, K) * wk + B[0][J] * vj + B[0][K] * vk;
+    r.w[1] = A.at(1, J) * wj + A.at(1, K) * wk + B[1][J] * vj + B[1][K] * vk;
+    r.w[2] = A.at(2, J) * wj + A.at(2, K) * wk + B[2][J] * vj + B[2][K] * vk;
+    r.v[0] = B[J][0] * wj + B[K][0] * wk + D.at(0, J) * vj + D.at(0, K) * vk;
+    r.v[1] = B[J][1] * wj + B[K][1] * wk + D.at(1, J) * vj + D.at(1, K) * vk;
+    r.v[2] = B[J][2] * wj + B[K][2] * wk + D.at(2, J) * vj + D.at(2, K) * vk;
     return r;
   }
 };
@@ -115,16 +133,20 @@ struct ArtInertia {
 // (S D' S is symmetric and S^T = -S).
 template <int AX>
 void addToParent(const CosSin& e, const Vec3& r, const ArtInertia& I, ArtInertia& parent) {
-  M3 Ar, Br, Dr;
+  Sym3 Ar, Dr;
+  M3 Br;
   Axis<AX>::congruenceSymmetric(e, I.A, Ar);
   Axis<AX>::congruenceGeneral(e, I.B, Br);
   Axis<AX>::congruenceSymmetric(e, I.D, Dr);
   const double rx = r.x(), ry = r.y(), rz = r.z();
+  // Dr columns, read once (symmetric: column l = row l).
+  const double d00 = Dr.d[0], d11 = Dr.d[1], d22 = Dr.d[2], d01 = Dr.d[3], d02 = Dr.d[4], d12 = Dr.d[5];
+  const double Dc[3][3] = {{d00, d01, d02}, {d01, d11, d12}, {d02, d12, d22}};
   M3 K;
   for (int l = 0; l < 3; ++l) {
-    const double g0 = -rz * Dr[1][l] + ry * Dr[2][l];
-    const double g1 = rz * Dr[0][l] - rx * Dr[2][l];
-    const double g2 = -ry * Dr[0][l] + rx * Dr[1][l];
+    const double g0 = -rz * Dc[1][l] + ry * Dc[2][l];
+    const double g1 = rz * Dc[0][l] - rx * Dc[2][l];
+    const double g2 = -ry * Dc[0][l] + rx * Dc[1][l];
     parent.B[0][l] += Br[0][l] + g0;
     parent.B[1][l] += Br[1][l] + g1;
     parent.B[2][l] += Br[2][l] + g2;
@@ -138,14 +160,13 @@ void addToParent(const CosSin& e, const Vec3& r, const ArtInertia& I, ArtInertia
     P[i][1] = K[i][2] * rx - K[i][0] * rz;
     P[i][2] = K[i][0] * ry - K[i][1] * rx;
   }
-  for (int i = 0; i < 3; ++i) {
-    for (int l = 0; l < 3; ++l) parent.D[i][l] += Dr[i][l];
-    for (int l = i; l < 3; ++l) {
-      const double a = Ar[i][l] - P[i][l] - P[l][i];
-      parent.A[i][l] += a;
-      if (l != i) parent.A[l][i] += a;
-    }
-  }
+  parent.A.d[0] += Ar.d[0] - 2.0 * P[0][0];
+  parent.A.d[1] += Ar.d[1] - 2.0 * P[1][1];
+  parent.A.d[2] += Ar.d[2] - 2.0 * P[2][2];
+  parent.A.d[3] += Ar.d[3] - P[0][1] - P[1][0];
+  parent.A.d[4] += Ar.d[4] - P[0][2] - P[2][0];
+  parent.A.d[5] += Ar.d[5] - P[1][2] - P[2][1];
+  for (int i = 0; i < 6; ++i) parent.D.d[i] += Dr.d[i];
 }
 
 // x = A^{-1} b for the symmetric positive definite 6x6 articulated inertia
@@ -155,10 +176,10 @@ Vec6 solveSpd6(const ArtInertia& I, const Vec6& b) {
   double A[6][6];
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) {
-      A[r][c] = I.A[r][c];
+      A[r][c] = I.A.at(r, c);
       A[r][c + 3] = I.B[r][c];
       A[r + 3][c] = I.B[c][r];
-      A[r + 3][c + 3] = I.D[r][c];
+      A[r + 3][c + 3] = I.D.at(r, c);
     }
   double L[6][6] = {};
   for (int j = 0; j < 6; ++j) {
@@ -225,19 +246,20 @@ void backwardInertia(const dyn::LinkModel& l, double tau, LinkWork& w, ArtInerti
   using X = Axis<AX>;
   ArtInertia& I = w.IA;
   const double sg = l.axis_sign;
-  const Vec3 Ua(I.A[0][AX], I.A[1][AX], I.A[2][AX]);  // U = sg [Ua; Ub]
+  const Vec3 Ua(I.A.at(0, AX), I.A.at(1, AX), I.A.at(2, AX));  // U = sg [Ua; Ub]
   const Vec3 Ub(I.B[AX][0], I.B[AX][1], I.B[AX][2]);
   w.U = {sg * Ua, sg * Ub};
-  w.Dinv = 1.0 / (I.A[AX][AX] + l.armature);
+  w.Dinv = 1.0 / (I.A.at(AX, AX) + l.armature);
   w.u = tau - sg * w.pA.w[AX];
   const Vec3 Wa = w.Dinv * Ua, Wb = w.Dinv * Ub;
+  // Symmetric rank-1 downdates of A and D (6 entries each), B in full.
+  I.A.d[0] -= Wa[0] * Ua[0], I.A.d[1] -= Wa[1] * Ua[1], I.A.d[2] -= Wa[2] * Ua[2];
+  I.A.d[3] -= Wa[0] * Ua[1], I.A.d[4] -= Wa[0] * Ua[2], I.A.d[5] -= Wa[1] * Ua[2];
+  I.D.d[0] -= Wb[0] * Ub[0], I.D.d[1] -= Wb[1] * Ub[1], I.D.d[2] -= Wb[2] * Ub[2];
+  I.D.d[3] -= Wb[0] * Ub[1], I.D.d[4] -= Wb[0] * Ub[2], I.D.d[5] -= Wb[1] * Ub[2];
   for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) {
-      I.A[i][k] -= Wa[i] * Ua[k];
-      I.B[i][k] -= Wa[i] * Ub[k];
-      I.D[i][k] -= Wb[i] * Ub[k];
-    }
-  Motion pa = I * w.c;
+    for (int k = 0; k < 3; ++k) I.B[i][k] -= Wa[i] * Ub[k];
+  Motion pa = I.mulNoAxis<AX>(w.c);
   const double du = w.Dinv * w.u;
   pa.w += w.pA.w + du * w.U.w;
   pa.v += w.pA.v + du * w.U.v;
