@@ -2,75 +2,159 @@
 // rigid-body (mass matrix) algorithms on the floating-base tree of
 // robot_model.hpp. Gravity enters as a fictitious upward acceleration of the
 // trunk, so every force below includes it.
+//
+// Specialised for this tree (the whole-body controller runs both every
+// tick): every joint is revolute about a coordinate axis of its link frame,
+// so a joint transform is one cos/sin pair mixing the two other
+// coordinates (AxisRotation), spatial vectors are kept as two 3-vectors,
+// and the composite inertia's shift to the parent is the closed form of
+// the parallel-axis terms. Results equal the generic Transform/Mat3 code to
+// rounding (tests/unit/dynamics/tree_reference_test.cpp, 1e-12).
 #include "control/dynamics/robot_model.hpp"
+
+#include <cmath>
 
 namespace omnileap::dyn {
 
 namespace {
 
 using spatial::RigidInertia;
-using spatial::Transform;
 
-// The same rigid inertia expressed in the parent frame (X: child <- parent).
-RigidInertia toParent(const Transform& X, const RigidInertia& I) {
-  const Mat3 Et = X.E.transpose();
-  RigidInertia o;
-  o.m = I.m;
-  const Vec3 h = Et * I.h;  // first moment about the child origin, parent axes
-  o.h = h + I.m * X.r;
-  const Mat3 S = skew(X.r), Hs = skew(h);
-  const Mat3 HS = Hs * S;
-  // Ibar about the parent origin: E^T Ibar E - Hs S - S Hs - m S S, and
-  // S Hs = (Hs S)^T for two skew matrices.
-  o.Ibar = Et * I.Ibar * X.E - HS - HS.transpose() - I.m * S * S;
-  return o;
+// E = Rot(a, th)^T, th = -axis_sign q (see jointTransform): parent -> child
+// coordinates only mix the two coordinates j, k other than the axis a.
+struct AxisRotation {
+  int a = 0, j = 1, k = 2;
+  double c = 1.0, s = 0.0;  // cos th, sin th
+
+  AxisRotation(const LinkModel& l, double q)
+      : a(l.axis_index), j((l.axis_index + 1) % 3), k((l.axis_index + 2) % 3), c(std::cos(q)),
+        s(-l.axis_sign * std::sin(q)) {}
+  Vec3 toChild(const Vec3& x) const {  // E x
+    Vec3 y;
+    y[a] = x[a];
+    y[j] = c * x[j] - s * x[k];
+    y[k] = s * x[j] + c * x[k];
+    return y;
+  }
+  Vec3 toParent(const Vec3& x) const {  // E^T x
+    Vec3 y;
+    y[a] = x[a];
+    y[j] = c * x[j] + s * x[k];
+    y[k] = -s * x[j] + c * x[k];
+    return y;
+  }
+  // E^T M E for a symmetric M, both triangles written from one.
+  Mat3 congruenceSymmetric(const Mat3& M) const {
+    const double cc = c * c, ss = s * s, cs = c * s;
+    const double mjj = M(j, j), mkk = M(k, k), mjk = M(j, k), maj = M(a, j), mak = M(a, k);
+    Mat3 O;
+    O(a, a) = M(a, a);
+    O(a, j) = O(j, a) = c * maj + s * mak;
+    O(a, k) = O(k, a) = -s * maj + c * mak;
+    O(j, j) = cc * mjj + 2.0 * cs * mjk + ss * mkk;
+    O(k, k) = ss * mjj - 2.0 * cs * mjk + cc * mkk;
+    O(j, k) = O(k, j) = cs * (mkk - mjj) + (cc - ss) * mjk;
+    return O;
+  }
+};
+
+struct Spatial {  // [w; v] (motion) or [n; f] (force)
+  Vec3 w = Vec3::Zero(), v = Vec3::Zero();
+};
+
+// Motion parent -> child: [E w; E (v - r x w)].
+inline Spatial motionToChild(const AxisRotation& E, const Vec3& r, const Spatial& m) {
+  return {E.toChild(m.w), E.toChild(m.v - r.cross(m.w))};
+}
+// Force child -> parent (X^T f): [E^T n + r x (E^T f); E^T f].
+inline Spatial forceToParent(const AxisRotation& E, const Vec3& r, const Spatial& f) {
+  const Vec3 ff = E.toParent(f.v);
+  return {E.toParent(f.w) + r.cross(ff), ff};
+}
+// x x (wj e_a): zero on the axis.
+inline Vec3 crossAxis(const AxisRotation& E, const Vec3& x, double wj) {
+  Vec3 y;
+  y[E.a] = 0.0;
+  y[E.j] = wj * x[E.k];
+  y[E.k] = -wj * x[E.j];
+  return y;
 }
 
-// S^T f for a joint whose axis is a signed unit vector.
-inline double projectAxis(const LinkModel& l, const Vec6& f) { return l.axis_sign * f[l.axis_index]; }
+// The rigid inertia I (child frame) in the parent frame. With h' = E^T h
+// and S = skew(r): h_p = h' + m r and
+//   Ibar_p = E^T Ibar E - (skew(h') S + S skew(h')) - m S S
+//          = E^T Ibar E - (r h'^T + h' r^T) + 2 (h'.r) 1 - m (r r^T - |r|^2 1),
+// from skew(x) skew(y) = y x^T - (x.y) 1.
+RigidInertia toParent(const AxisRotation& E, const Vec3& r, const RigidInertia& I) {
+  RigidInertia o;
+  o.m = I.m;
+  const Vec3 h = E.toParent(I.h);
+  o.h = h + I.m * r;
+  const Mat3 A = E.congruenceSymmetric(I.Ibar);
+  const double diag = 2.0 * h.dot(r) + I.m * r.squaredNorm();
+  for (int i = 0; i < 3; ++i) {
+    o.Ibar(i, i) = A(i, i) - 2.0 * r[i] * h[i] + diag - I.m * r[i] * r[i];
+    for (int l = i + 1; l < 3; ++l)
+      o.Ibar(i, l) = o.Ibar(l, i) = A(i, l) - (r[i] * h[l] + h[i] * r[l]) - I.m * r[i] * r[l];
+  }
+  return o;
+}
 
 }  // namespace
 
 void RobotModel::inverseDynamics(const RobotState& s, const VecV& vdot, VecV& gen_force) const {
-  // Only the joint transforms are needed: world poses stay uncomputed.
-  Transform Xp[kNumLinks];
-  for (int k = 0; k < kNumLinks; ++k) Xp[k] = jointTransform(k, s.q[k]);
-  const Vec6 v0 = spatial::make6(s.omega_body, s.v_body);
-  const Vec6 a0 = vdot.head<6>() + gravityBaseAcceleration(s);
-  Vec6 v[kNumLinks], a[kNumLinks], f[kNumLinks];
+  const Spatial v0{s.omega_body, s.v_body};
+  const Vec6 g0 = gravityBaseAcceleration(s);
+  const Spatial a0{vdot.head<3>() + g0.head<3>(), vdot.segment<3>(3) + g0.tail<3>()};
+  AxisRotation E[kNumLinks] = {
+      {links_[0], s.q[0]}, {links_[1], s.q[1]}, {links_[2], s.q[2]},   {links_[3], s.q[3]},
+      {links_[4], s.q[4]}, {links_[5], s.q[5]}, {links_[6], s.q[6]},   {links_[7], s.q[7]},
+      {links_[8], s.q[8]}, {links_[9], s.q[9]}, {links_[10], s.q[10]}, {links_[11], s.q[11]}};
+  // f = I a + v x* (I v), with I v = [Ibar w + h x v; m v - h x w].
+  auto bodyForce = [](const RigidInertia& I, const Spatial& v, const Spatial& a) {
+    const Vec3 n = I.Ibar * v.w + I.h.cross(v.v);
+    const Vec3 l = I.m * v.v - I.h.cross(v.w);
+    return Spatial{I.Ibar * a.w + I.h.cross(a.v) + v.w.cross(n) + v.v.cross(l),
+                   I.m * a.v - I.h.cross(a.w) + v.w.cross(l)};
+  };
+  Spatial v[kNumLinks], a[kNumLinks], f[kNumLinks];
   for (int k = 0; k < kNumLinks; ++k) {
     const LinkModel& l = links_[k];
-    const Transform& X = Xp[k];
-    const Vec6 S = motionSubspace(k);
-    const Vec6 vJ = S * s.qd[k];
-    v[k] = X.applyMotion(l.parent < 0 ? v0 : v[l.parent]) + vJ;
-    a[k] = X.applyMotion(l.parent < 0 ? a0 : a[l.parent]) + S * vdot[6 + k] + spatial::crossMotion(v[k], vJ);
-    f[k] = l.inertia * a[k] + spatial::crossForce(v[k], l.inertia * v[k]);
+    const Vec3& r = l.joint_location;
+    const double wj = l.axis_sign * s.qd[k];
+    v[k] = motionToChild(E[k], r, l.parent < 0 ? v0 : v[l.parent]);
+    v[k].w[E[k].a] += wj;
+    a[k] = motionToChild(E[k], r, l.parent < 0 ? a0 : a[l.parent]);
+    a[k].w[E[k].a] += l.axis_sign * vdot[6 + k];
+    a[k].w += crossAxis(E[k], v[k].w, wj);  // v x vJ, vJ = [wj e_a; 0]
+    a[k].v += crossAxis(E[k], v[k].v, wj);
+    f[k] = bodyForce(l.inertia, v[k], a[k]);
   }
-  Vec6 f0 = base_ * a0 + spatial::crossForce(v0, base_ * v0);
+  Spatial f0 = bodyForce(base_, v0, a0);
   for (int k = kNumLinks - 1; k >= 0; --k) {
     const LinkModel& l = links_[k];
-    gen_force[6 + k] = projectAxis(l, f[k]) + l.armature * vdot[6 + k];
-    const Vec6 fp = Xp[k].transposeApplyForce(f[k]);
-    if (l.parent < 0)
-      f0 += fp;
-    else
-      f[l.parent] += fp;
+    gen_force[6 + k] = l.axis_sign * f[k].w[E[k].a] + l.armature * vdot[6 + k];
+    const Spatial fp = forceToParent(E[k], l.joint_location, f[k]);
+    Spatial& dst = l.parent < 0 ? f0 : f[l.parent];
+    dst.w += fp.w;
+    dst.v += fp.v;
   }
-  gen_force.head<6>() = f0;
+  gen_force.head<6>() = spatial::make6(f0.w, f0.v);
 }
 
 void RobotModel::biasForces(const RobotState& s, VecV& c) const { inverseDynamics(s, VecV::Zero(), c); }
 
 void RobotModel::massMatrix(const RobotState& s, MatV& H) const {
-  Transform X[kNumLinks];
-  for (int k = 0; k < kNumLinks; ++k) X[k] = jointTransform(k, s.q[k]);
+  AxisRotation E[kNumLinks] = {
+      {links_[0], s.q[0]}, {links_[1], s.q[1]}, {links_[2], s.q[2]},   {links_[3], s.q[3]},
+      {links_[4], s.q[4]}, {links_[5], s.q[5]}, {links_[6], s.q[6]},   {links_[7], s.q[7]},
+      {links_[8], s.q[8]}, {links_[9], s.q[9]}, {links_[10], s.q[10]}, {links_[11], s.q[11]}};
   // Composite inertias, leaves to root (parents have lower indices).
   RigidInertia Ic[kNumLinks];
   for (int k = 0; k < kNumLinks; ++k) Ic[k] = links_[k].inertia;
   RigidInertia Ic0 = base_;
   for (int k = kNumLinks - 1; k >= 0; --k) {
-    const RigidInertia Ip = toParent(X[k], Ic[k]);
+    const RigidInertia Ip = toParent(E[k], links_[k].joint_location, Ic[k]);
     if (links_[k].parent < 0)
       Ic0 += Ip;
     else
@@ -79,17 +163,26 @@ void RobotModel::massMatrix(const RobotState& s, MatV& H) const {
   H.setZero();
   H.topLeftCorner<6, 6>() = Ic0.matrix();
   for (int k = 0; k < kNumLinks; ++k) {
-    Vec6 F = Ic[k] * motionSubspace(k);
-    H(6 + k, 6 + k) = projectAxis(links_[k], F) + links_[k].armature;
+    // F = Ic S = sg [Ibar e_a; e_a x h].
+    const LinkModel& lk = links_[k];
+    const AxisRotation& Ek = E[k];
+    const double sg = lk.axis_sign;
+    Spatial F;
+    F.w = sg * Ic[k].Ibar.col(Ek.a);
+    F.v[Ek.a] = 0.0;
+    F.v[Ek.j] = -sg * Ic[k].h[Ek.k];
+    F.v[Ek.k] = sg * Ic[k].h[Ek.j];
+    H(6 + k, 6 + k) = sg * F.w[Ek.a] + lk.armature;
     int j = k;
     while (links_[j].parent >= 0) {
-      F = X[j].transposeApplyForce(F);
+      F = forceToParent(E[j], links_[j].joint_location, F);
       j = links_[j].parent;
-      H(6 + j, 6 + k) = H(6 + k, 6 + j) = projectAxis(links_[j], F);
+      H(6 + j, 6 + k) = H(6 + k, 6 + j) = links_[j].axis_sign * F.w[E[j].a];
     }
-    F = X[j].transposeApplyForce(F);
-    H.block<6, 1>(0, 6 + k) = F;
-    H.block<1, 6>(6 + k, 0) = F.transpose();
+    F = forceToParent(E[j], links_[j].joint_location, F);
+    const Vec6 F6 = spatial::make6(F.w, F.v);
+    H.block<6, 1>(0, 6 + k) = F6;
+    H.block<1, 6>(6 + k, 0) = F6.transpose();
   }
 }
 
