@@ -68,6 +68,7 @@ class RobotModel {
 
   void massMatrix(const RobotState& s, MatV& H) const;  // CRBA (incl. armature)
   void biasForces(const RobotState& s, VecV& c) const;  // RNEA with vdot = 0: Coriolis/centrifugal + gravity
+  void massMatrixAndBias(const RobotState& s, MatV& H, VecV& c) const;  // both, one cos/sin per joint
   void inverseDynamics(const RobotState& s, const VecV& vdot, VecV& gen_force) const;  // RNEA
   void footJacobian(const RobotState& s, int leg, Mat3V& J) const;  // world-frame foot velocity = J * v
   Vec3 footPositionWorld(const RobotState& s, int leg) const;

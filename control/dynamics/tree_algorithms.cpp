@@ -26,9 +26,10 @@ struct AxisRotation {
   int a = 0, j = 1, k = 2;
   double c = 1.0, s = 0.0;  // cos th, sin th
 
-  AxisRotation(const LinkModel& l, double q)
-      : a(l.axis_index), j((l.axis_index + 1) % 3), k((l.axis_index + 2) % 3), c(std::cos(q)),
-        s(-l.axis_sign * std::sin(q)) {}
+  void set(const LinkModel& l, double q) {
+    a = l.axis_index, j = (a + 1) % 3, k = (a + 2) % 3;
+    c = std::cos(q), s = -l.axis_sign * std::sin(q);
+  }
   Vec3 toChild(const Vec3& x) const {  // E x
     Vec3 y;
     y[a] = x[a];
@@ -100,16 +101,12 @@ RigidInertia toParent(const AxisRotation& E, const Vec3& r, const RigidInertia& 
   return o;
 }
 
-}  // namespace
-
-void RobotModel::inverseDynamics(const RobotState& s, const VecV& vdot, VecV& gen_force) const {
+// RNEA with the joint rotations given.
+void rnea(const RobotModel& m, const RobotState& s, const AxisRotation E[kNumLinks], const VecV& vdot,
+          VecV& gen_force) {
   const Spatial v0{s.omega_body, s.v_body};
-  const Vec6 g0 = gravityBaseAcceleration(s);
+  const Vec6 g0 = m.gravityBaseAcceleration(s);
   const Spatial a0{vdot.head<3>() + g0.head<3>(), vdot.segment<3>(3) + g0.tail<3>()};
-  AxisRotation E[kNumLinks] = {
-      {links_[0], s.q[0]}, {links_[1], s.q[1]}, {links_[2], s.q[2]},   {links_[3], s.q[3]},
-      {links_[4], s.q[4]}, {links_[5], s.q[5]}, {links_[6], s.q[6]},   {links_[7], s.q[7]},
-      {links_[8], s.q[8]}, {links_[9], s.q[9]}, {links_[10], s.q[10]}, {links_[11], s.q[11]}};
   // f = I a + v x* (I v), with I v = [Ibar w + h x v; m v - h x w].
   auto bodyForce = [](const RigidInertia& I, const Spatial& v, const Spatial& a) {
     const Vec3 n = I.Ibar * v.w + I.h.cross(v.v);
@@ -119,7 +116,7 @@ void RobotModel::inverseDynamics(const RobotState& s, const VecV& vdot, VecV& ge
   };
   Spatial v[kNumLinks], a[kNumLinks], f[kNumLinks];
   for (int k = 0; k < kNumLinks; ++k) {
-    const LinkModel& l = links_[k];
+    const LinkModel& l = m.link(k);
     const Vec3& r = l.joint_location;
     const double wj = l.axis_sign * s.qd[k];
     v[k] = motionToChild(E[k], r, l.parent < 0 ? v0 : v[l.parent]);
@@ -130,9 +127,9 @@ void RobotModel::inverseDynamics(const RobotState& s, const VecV& vdot, VecV& ge
     a[k].v += crossAxis(E[k], v[k].v, wj);
     f[k] = bodyForce(l.inertia, v[k], a[k]);
   }
-  Spatial f0 = bodyForce(base_, v0, a0);
+  Spatial f0 = bodyForce(m.baseInertia(), v0, a0);
   for (int k = kNumLinks - 1; k >= 0; --k) {
-    const LinkModel& l = links_[k];
+    const LinkModel& l = m.link(k);
     gen_force[6 + k] = l.axis_sign * f[k].w[E[k].a] + l.armature * vdot[6 + k];
     const Spatial fp = forceToParent(E[k], l.joint_location, f[k]);
     Spatial& dst = l.parent < 0 ? f0 : f[l.parent];
@@ -142,29 +139,24 @@ void RobotModel::inverseDynamics(const RobotState& s, const VecV& vdot, VecV& ge
   gen_force.head<6>() = spatial::make6(f0.w, f0.v);
 }
 
-void RobotModel::biasForces(const RobotState& s, VecV& c) const { inverseDynamics(s, VecV::Zero(), c); }
-
-void RobotModel::massMatrix(const RobotState& s, MatV& H) const {
-  AxisRotation E[kNumLinks] = {
-      {links_[0], s.q[0]}, {links_[1], s.q[1]}, {links_[2], s.q[2]},   {links_[3], s.q[3]},
-      {links_[4], s.q[4]}, {links_[5], s.q[5]}, {links_[6], s.q[6]},   {links_[7], s.q[7]},
-      {links_[8], s.q[8]}, {links_[9], s.q[9]}, {links_[10], s.q[10]}, {links_[11], s.q[11]}};
+// CRBA with the joint rotations given.
+void crba(const RobotModel& m, const AxisRotation E[kNumLinks], MatV& H) {
   // Composite inertias, leaves to root (parents have lower indices).
   RigidInertia Ic[kNumLinks];
-  for (int k = 0; k < kNumLinks; ++k) Ic[k] = links_[k].inertia;
-  RigidInertia Ic0 = base_;
+  for (int k = 0; k < kNumLinks; ++k) Ic[k] = m.link(k).inertia;
+  RigidInertia Ic0 = m.baseInertia();
   for (int k = kNumLinks - 1; k >= 0; --k) {
-    const RigidInertia Ip = toParent(E[k], links_[k].joint_location, Ic[k]);
-    if (links_[k].parent < 0)
+    const RigidInertia Ip = toParent(E[k], m.link(k).joint_location, Ic[k]);
+    if (m.link(k).parent < 0)
       Ic0 += Ip;
     else
-      Ic[links_[k].parent] += Ip;
+      Ic[m.link(k).parent] += Ip;
   }
   H.setZero();
   H.topLeftCorner<6, 6>() = Ic0.matrix();
   for (int k = 0; k < kNumLinks; ++k) {
     // F = Ic S = sg [Ibar e_a; e_a x h].
-    const LinkModel& lk = links_[k];
+    const LinkModel& lk = m.link(k);
     const AxisRotation& Ek = E[k];
     const double sg = lk.axis_sign;
     Spatial F;
@@ -174,16 +166,43 @@ void RobotModel::massMatrix(const RobotState& s, MatV& H) const {
     F.v[Ek.k] = sg * Ic[k].h[Ek.j];
     H(6 + k, 6 + k) = sg * F.w[Ek.a] + lk.armature;
     int j = k;
-    while (links_[j].parent >= 0) {
-      F = forceToParent(E[j], links_[j].joint_location, F);
-      j = links_[j].parent;
-      H(6 + j, 6 + k) = H(6 + k, 6 + j) = links_[j].axis_sign * F.w[E[j].a];
+    while (m.link(j).parent >= 0) {
+      F = forceToParent(E[j], m.link(j).joint_location, F);
+      j = m.link(j).parent;
+      H(6 + j, 6 + k) = H(6 + k, 6 + j) = m.link(j).axis_sign * F.w[E[j].a];
     }
-    F = forceToParent(E[j], links_[j].joint_location, F);
+    F = forceToParent(E[j], m.link(j).joint_location, F);
     const Vec6 F6 = spatial::make6(F.w, F.v);
     H.block<6, 1>(0, 6 + k) = F6;
     H.block<1, 6>(6 + k, 0) = F6.transpose();
   }
+}
+
+void jointRotations(const RobotModel& m, const RobotState& s, AxisRotation E[kNumLinks]) {
+  for (int k = 0; k < kNumLinks; ++k) E[k].set(m.link(k), s.q[k]);
+}
+
+}  // namespace
+
+void RobotModel::inverseDynamics(const RobotState& s, const VecV& vdot, VecV& gen_force) const {
+  AxisRotation E[kNumLinks];
+  jointRotations(*this, s, E);
+  rnea(*this, s, E, vdot, gen_force);
+}
+
+void RobotModel::biasForces(const RobotState& s, VecV& c) const { inverseDynamics(s, VecV::Zero(), c); }
+
+void RobotModel::massMatrix(const RobotState& s, MatV& H) const {
+  AxisRotation E[kNumLinks];
+  jointRotations(*this, s, E);
+  crba(*this, E, H);
+}
+
+void RobotModel::massMatrixAndBias(const RobotState& s, MatV& H, VecV& c) const {
+  AxisRotation E[kNumLinks];  // one cos/sin per joint for both
+  jointRotations(*this, s, E);
+  crba(*this, E, H);
+  rnea(*this, s, E, VecV::Zero(), c);
 }
 
 }  // namespace omnileap::dyn

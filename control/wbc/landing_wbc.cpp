@@ -72,8 +72,7 @@ WbcStatus LandingWbc::compute(const WbcInput& in, WbcOutput& out) {
   s.orientation.normalize();
   const Mat3 R = s.orientation.toRotationMatrix();
 
-  model_.massMatrix(s, H_);
-  model_.biasForces(s, c_);
+  model_.massMatrixAndBias(s, H_, c_);  // = massMatrix + biasForces, sharing the joint cos/sin
 
   // 1. Task accelerations.
   dyn::VecV& vdot_cmd = out.vdot_cmd;

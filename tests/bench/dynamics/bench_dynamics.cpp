@@ -57,9 +57,16 @@ int main(int argc, char** argv) {
     model.footJacobian(states[i & mask], int(i & 3), J);
     bench::doNotOptimize(J);
   };
+  auto both = [&](size_t i) {
+    model.massMatrixAndBias(states[i & mask], H, c);
+    bench::doNotOptimize(H);
+    bench::doNotOptimize(c);
+  };
   run.instrStage("forward_dynamics_aba", aba);
   run.instrStage("mass_matrix_crba", crba);
   run.instrStage("bias_forces_rnea", rnea);
+  run.instrStage("mass_matrix_and_bias", both);
+  run.instrStage("foot_jacobian", jac);
   if (run.handleInstrModes()) return 0;
 
   const size_t n = run.count(50000);
@@ -67,6 +74,7 @@ int main(int argc, char** argv) {
   run.record("forward_dynamics_aba", bench::timeEach(n, aba));
   run.record("mass_matrix_crba", bench::timeEach(n, crba));
   run.record("bias_forces_rnea", bench::timeEach(n, rnea));
+  run.record("mass_matrix_and_bias", bench::timeEach(n, both));
   run.record("foot_jacobian", bench::timeEach(n, jac));
   return 0;
 }

@@ -127,3 +127,18 @@ TEST(TreeReference, InverseDynamicsAndBiasEqualTextbookRnea) {
   }
   std::printf("  specialised vs textbook RNEA worst relative difference: %.3g\n", worst);
 }
+
+TEST(TreeReference, MassMatrixAndBiasIsBothCallsExactly) {
+  const dyn::RobotModel m;
+  std::mt19937 rng(53);
+  for (int trial = 0; trial < 50; ++trial) {
+    const dyn::RobotState s = dyntest::randomState(rng, 2.0);
+    dyn::MatV H1, H2;
+    dyn::VecV c1, c2;
+    m.massMatrix(s, H1);
+    m.biasForces(s, c1);
+    m.massMatrixAndBias(s, H2, c2);
+    EXPECT_EQ((H1 - H2).norm(), 0.0);
+    EXPECT_EQ((c1 - c2).norm(), 0.0);
+  }
+}
