@@ -11,8 +11,12 @@ using namespace omnileap;
 int main(int argc, char** argv) {
   bench::Runner run("sim", argc, argv);
   static hil::ClosedLoop loop;
+  // The reset (which settles the model for a few hundred steps) happens
+  // before the counted calls in every mode, so the instruction count
+  // (difference of two runs with 0 and R calls) is the tick's alone; with
+  // make bench's R = 200 those ticks are standing ones (WBC every 2nd tick).
+  loop.resetStanding();
   run.instrStage("closed_loop_tick", [&](size_t i) {
-    if (i == 0) loop.resetStanding();
     if (i % 2500 == 300) loop.command({double(i % 8) * M_PI / 4, 0.12, 0.0});
     loop.step();
   });
