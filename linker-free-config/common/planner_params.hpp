@@ -18,8 +18,9 @@ struct PlannerParams {
   double t_max;
   // Per-axis horizontal acceleration allowed in the trapezoid's ramps, m/s^2.
   // Friction bounds it by mu * g with the feet loaded by body weight only
-  // (during the push they carry more, so this is conservative); 0.8 of it
-  // leaves room for the quintic's overshoot of the trapezoid.
+  // (during the push they carry more, so this is conservative); a fraction
+  // of it leaves room for the quintic's overshoot of the trapezoid and for
+  // the VMC's feedback on top of the plan.
   double a_xy_max;
 };
 
@@ -31,7 +32,7 @@ inline constexpr PlannerParams kPlanner{
     {0.40, 0.30, 0.30},
     0.20,
     0.40,
-    2.4,   // 0.8 * mu * g with mu = 0.5 (Table I)
+    2.4,   // ~0.5 * mu * g (mu = 0.5): measured on the built-in model, see README "Deviations"
 };
 
 static_assert(kPlanner.phase_fraction[0] > 0.0 && kPlanner.phase_fraction[1] > 0.0 &&
