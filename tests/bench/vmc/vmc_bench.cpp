@@ -82,29 +82,25 @@ int main(int argc, char** argv) {
   plan::MinJerkTrajectory traj;
   plan::TrajectorySample sample;
   vmc::VmcInput tracked;
-  auto plan_and_tick = [&](size_t i) {
+  // with_tracking_error: the body is off the sample by the random state's
+  // tracking error; otherwise it stays at the unrelated random state.
+  auto planAndTick = [&](size_t i, bool with_tracking_error) {
     const size_t k = i % n;
     plan::plan(req[k], config::kPlanner, traj);
     plan::evaluate(traj, t_eval[k], sample);
     tracked = in[k];
     tracked.ref.p = sample.p;
     tracked.ref.v = sample.v;
-    tracked.ref.a = sample.a;
-    tracked.body.p = sample.p + (in[k].body.p - in[k].ref.p);
-    tracked.body.v = sample.v + (in[k].body.v - in[k].ref.v);
+    if (with_tracking_error) {
+      tracked.ref.a = sample.a;
+      tracked.body.p = sample.p + (in[k].body.p - in[k].ref.p);
+      tracked.body.v = sample.v + (in[k].body.v - in[k].ref.v);
+    }
     vmc.compute(tracked, out);
     bench::doNotOptimize(out.tau);
   };
-  auto plan_and_tick_untracked = [&](size_t i) {
-    const size_t k = i % n;
-    plan::plan(req[k], config::kPlanner, traj);
-    plan::evaluate(traj, t_eval[k], sample);
-    tracked = in[k];
-    tracked.ref.p = sample.p;
-    tracked.ref.v = sample.v;
-    vmc.compute(tracked, out);
-    bench::doNotOptimize(out.tau);
-  };
+  auto plan_and_tick = [&](size_t i) { planAndTick(i, true); };
+  auto plan_and_tick_untracked = [&](size_t i) { planAndTick(i, false); };
   run.instrStage("vmc_tick", tick);
   run.instrStage("planner_plus_vmc", plan_and_tick);
   if (run.handleInstrModes()) return 0;
