@@ -28,11 +28,13 @@ KnownQp<N, M> makeKnownQp(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> U(-1.0, 1.0), P(0.0, 1.0);
   KnownQp<N, M> k;
   // H = Q diag(eig) Q' with eigenvalues spread over up to 4 decades.
-  Eigen::Matrix<double, N, N> G;
+  // Dynamic-size QR (tests may allocate): a fixed-size HouseholderQR per
+  // (N, M) instantiation cost ~15 s of compile time each.
+  Eigen::MatrixXd G(N, N);
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) G(i, j) = U(rng);
-  Eigen::HouseholderQR<Eigen::Matrix<double, N, N>> qr(G);
-  Eigen::Matrix<double, N, N> Q = qr.householderQ();
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(G);
+  const Eigen::Matrix<double, N, N> Q = Eigen::MatrixXd(qr.householderQ());
   const double decades = 4.0 * P(rng);
   Eigen::Matrix<double, N, 1> eig;
   for (int i = 0; i < N; ++i) eig(i) = std::pow(10.0, -decades * P(rng));
