@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "control/estimator/leg_measurements.hpp"
 #include "control/kinematics/leg_kinematics.hpp"
 
 namespace omnileap::est {
@@ -24,20 +25,12 @@ void StateEstimator::kinematics(const SensorData& s, Vec3 foot_vel_body[kNumLegs
   st_.orientation = s.imu.orientation.normalized();
   st_.R = st_.orientation.toRotationMatrix();
   st_.omega_body = s.imu.gyro;
+  LegMeasurement m[kNumLegs];
+  measureLegs(s, m);
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    const kin::LegParams lp = kin::legParams(leg);
-    const Vec3 q = s.joints.q.segment<3>(3 * leg);
-    Vec3 p_leg;
-    Mat3 J;
-    kin::footPositionAndJacobian(lp, q, p_leg, J);
-    st_.foot_body[leg] = lp.abad_location + p_leg;
-    foot_vel_body[leg] = J * s.joints.qd.segment<3>(3 * leg);
-    // tau = -J^T f_body  =>  f_body = -J^-T tau (the ground's force on the foot).
-    // Near a singular pose (leg straight) the estimate is meaningless: zero.
-    const Mat3 Jt = J.transpose();
-    Vec3 f_body = Vec3::Zero();
-    if (std::abs(Jt.determinant()) > 1e-6) f_body = -(Jt.inverse() * s.joints.tau.segment<3>(3 * leg));
-    st_.foot_force_world[leg] = st_.R * f_body;
+    st_.foot_body[leg] = m[leg].foot_body;
+    foot_vel_body[leg] = m[leg].foot_vel_body;
+    st_.foot_force_world[leg] = st_.R * m[leg].force_body;
   }
 }
 
