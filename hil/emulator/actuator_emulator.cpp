@@ -44,6 +44,7 @@ void ActuatorEmulator::handleFrame(int bus, const can::CanFrame& f) {
     }
     return;
   }
+  m.in_set = true;  // a command frame (even a malformed one) is this motor's frame of the set
   JointCommand c;
   if (f.dlc != 8 || !actuator::decodeCommand(f, map_.protocol(), c)) {
     ++malformed_frames_;
@@ -62,6 +63,49 @@ void ActuatorEmulator::tick(double dt) {
       if (b < config::kNumCanBuses) handleFrame(b, f);
     }
   }
+  step(dt);
+}
+
+bool ActuatorEmulator::required(int joint) const {
+  const int b = map_.joint(joint).bus;
+  return bus_[b] != nullptr && !bus_off_[b];
+}
+
+int ActuatorEmulator::commandsInSet() const {
+  int n = 0;
+  for (int j = 0; j < kNumJoints; ++j) n += motor_[j].in_set ? 1 : 0;
+  return n;
+}
+
+bool ActuatorEmulator::receiveCommandSet() {
+  bool complete = true;
+  for (int b = 0; b < kEmuBuses; ++b) {
+    if (!bus_[b]) continue;
+    if (bus_off_[b]) {  // delivers nothing, as in tick()
+      can::CanFrame f;
+      while (bus_[b]->receive(f)) {
+      }
+      continue;
+    }
+    for (;;) {
+      // Stop at this bus's set boundary: the next frame may be the next tick's.
+      bool bus_done = true;
+      for (int j = 0; j < kNumJoints; ++j)
+        if (map_.joint(j).bus == b && required(j) && !motor_[j].in_set) bus_done = false;
+      if (bus_done && b < config::kNumCanBuses) break;
+      can::CanFrame f;
+      if (!bus_[b]->receive(f)) {
+        if (!bus_done) complete = false;
+        break;
+      }
+      if (b < config::kNumCanBuses) handleFrame(b, f);
+    }
+  }
+  return complete;
+}
+
+void ActuatorEmulator::step(double dt) {
+  for (int j = 0; j < kNumJoints; ++j) motor_[j].in_set = false;
   // CAN timeout and the joint-space command the model applies.
   for (int j = 0; j < kNumJoints; ++j) {
     Motor& m = motor_[j];

@@ -21,6 +21,14 @@
 // replies (with the state at the END of the step, so the firmware's next
 // tick reads the effect of the command it just sent) and one IMU sample
 // (three frames). No heap, no exceptions, no clock.
+//
+// Lockstep (an emulator in its own process that cannot keep the real
+// 1 kHz, e.g. inside a TCG VM): instead of tick() on a timer, the caller
+// repeats receiveCommandSet() as frames arrive and calls step() when it
+// returns true: one model tick per command set (one command frame for every
+// motor, which the firmware sends every tick from its first start-up tick
+// on), so the model advances exactly as with the in-process tick() after
+// every firmware tick, however slow the emulator is.
 #pragma once
 
 #include <cstdint>
@@ -66,7 +74,21 @@ class ActuatorEmulator {
                    const EmulatorConfig& cfg = EmulatorConfig{});
 
   // Consume all pending frames, step the model dt, send replies and IMU.
+  // Same as draining every bus and then step(dt).
   void tick(double dt = 1e-3);
+
+  // Lockstep, part 1: reads frames until every motor (on a bus that is
+  // present and not bus-off) has one command frame since the last step().
+  // A bus is read no further once all its motors have theirs, so frames of
+  // the sender's next tick stay queued (in order) for the next set; special
+  // frames (enter motor mode, ...) on the way are handled as in tick().
+  // True when the set is complete: call step() next. Never blocks.
+  bool receiveCommandSet();
+  // Lockstep, part 2 (and the second half of tick()): CAN timeouts, the
+  // model step dt under the latest commands, replies, IMU; a new set begins.
+  void step(double dt = 1e-3);
+  // Motors with their command of the current set.
+  int commandsInSet() const;
 
   // State of one motor (joint index).
   bool motorMode(int joint) const { return motor_[joint].motor_mode; }
@@ -106,10 +128,12 @@ class ActuatorEmulator {
     int pending_replies = 0;      // frames received this tick
     bool drop_replies = false;
     int64_t enter_tick = -1;
+    bool in_set = false;          // has its command frame of the current lockstep set
     MotorCounters counters;
   };
 
   void handleFrame(int bus, const can::CanFrame& f);
+  bool required(int joint) const;  // counts for a complete command set
   void sendReplies(const SensorData& s);
   void sendImu(const SensorData& s);
 
