@@ -13,9 +13,9 @@ const char* appModeName(AppMode m) {
 
 namespace {
 // Bound in the same order as kStageTable's rows (StageId).
-SchedulerConfig schedConfig(void* self, SafeStateFn fn) {
+SchedulerConfig schedConfig(void* self, SafeStateFn fn, int64_t wall_period_ns) {
   SchedulerConfig c;
-  c.period_ns = kT.period_ns;
+  c.period_ns = wallPeriodNs(wall_period_ns);
   c.max_consecutive_overruns = kT.max_consecutive_overruns;
   c.on_safe_state = fn;
   c.safe_ctx = self;
@@ -40,11 +40,13 @@ FirmwareApp::FirmwareApp(can::CanBus* const (&buses)[kIoBuses], platform::Clock&
       taps_(buses, cfg.log_frames ? cfg.rings : nullptr, &clock),
       io_(taps_.ptr),
       startup_(cfg.startup),
-      sched_(clock, schedConfig(this, &FirmwareApp::onOverrunSafe)) {
+      sched_(clock, schedConfig(this, &FirmwareApp::onOverrunSafe, cfg.wall_period_ns)) {
   const StageFn fns[kNumStages] = {&FirmwareApp::canRx,  &FirmwareApp::estimate, &FirmwareApp::plan,
                                    &FirmwareApp::control, &FirmwareApp::safety,  &FirmwareApp::canTx,
                                    &FirmwareApp::log,     &FirmwareApp::monitor};
-  sched_.addStages(kStageTable, fns, this);
+  StageDef table[kNumStages];
+  scaledStageTable(cfg.wall_period_ns, table);
+  sched_.addStages(table, fns, this);
   startup_.start();
   AppStatus s;
   fillStatus(s);

@@ -4,7 +4,8 @@
 // allocated by main; tick() never allocates, never blocks, never reads a
 // file. Time comes from the Clock (stage timing) and from the tick index
 // (controller time = tick * period), so a back-to-back timing run and a
-// paced run see the same controller behaviour.
+// paced run see the same controller behaviour (and so does a run with a
+// slower wall tick, AppConfig::wall_period_ns).
 //
 // Modes: kStartup (firmware/startup's StartupSequence: motors into motor
 // mode one per bus at a time, zero-torque hold reading the posture, stand-up,
@@ -36,6 +37,12 @@ struct AppConfig {
   config::StartupParams startup = config::kStartup;
   bool log_frames = true;      // (with rings) copy every CAN frame
   bool log_rows = true;        // (with rings) one StateRow per tick
+  // Wall time per tick (>= kT.period_ns). Larger only for emulators that
+  // cannot keep 1 kHz (omnileap-fw --tick-us): every tick is still one
+  // kT.period_ns of controller time, the watchdogs and the start-up still
+  // count ticks; the scheduler paces, accounts jitter/missed ticks and
+  // scales the stage budgets by this period (scaledStageTable).
+  int64_t wall_period_ns = kT.period_ns;
 };
 
 // What the monitor stage publishes (seqlock; any thread may read).

@@ -9,7 +9,8 @@ uint64_t runLoop(FirmwareApp& app, platform::Clock& clock, uint64_t ticks, bool 
   // Paced: the first deadline one period from now, then every period on the
   // absolute grid (no drift); sleepUntil uses CLOCK_MONOTONIC, so the Clock
   // must be on that timeline (MonotonicClock, or a TscClock calibrated to it).
-  int64_t ideal = clock.now_ns() + (paced ? kT.period_ns : 0);
+  // The period is the scheduler's: the wall tick (AppConfig::wall_period_ns).
+  int64_t ideal = clock.now_ns() + (paced ? app.scheduler().periodNs() : 0);
   while (ticks == 0 || n < ticks) {
     if (hooks.stop && hooks.stop->load(std::memory_order_relaxed)) break;
     if (paced) {

@@ -77,4 +77,21 @@ static_assert(kStageTable[kStageEstimate].rate_div == 1 && kStageTable[kStagePla
                   kStageTable[kStageControl].rate_div == 1,
               "estimate, plan and control run at the full tick rate");
 
+// The table for a slower wall tick (AppConfig::wall_period_ns, omnileap-fw
+// --tick-us: an emulator or VM that cannot keep the real 1 kHz). Each tick
+// is still one period of robot time; only the wall time per tick grows, so
+// every budget is scaled by wall_period / period and keeps the same share of
+// the tick (the static_asserts above hold for the scaled table too). A wall
+// period below the real one is taken as the real one.
+inline int64_t wallPeriodNs(int64_t wall_period_ns) {
+  return wall_period_ns > kT.period_ns ? wall_period_ns : kT.period_ns;
+}
+inline void scaledStageTable(int64_t wall_period_ns, StageDef (&out)[kNumStages]) {
+  const int64_t w = wallPeriodNs(wall_period_ns);
+  for (int i = 0; i < kNumStages; ++i) {
+    out[i] = kStageTable[i];
+    out[i].budget_ns = kStageTable[i].budget_ns * w / kT.period_ns;
+  }
+}
+
 }  // namespace omnileap::fw

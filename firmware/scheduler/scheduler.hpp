@@ -55,6 +55,7 @@ class Scheduler {
 
   // Index of the next tick (ticks run so far).
   uint64_t tickIndex() const { return tick_; }
+  int64_t periodNs() const { return cfg_.period_ns; }
   int stageCount() const { return n_; }
   const StageDef& stage(int i) const { return stages_[i].def; }
   // Whether stage i ran in the last tick, and its duration then.

@@ -70,5 +70,58 @@ TEST(FirmwareTable, EstimateOverrunningThreeTicksInARowForcesSafeOnce) {
   EXPECT_EQ(st[kStageMonitor].runs, 0);
 }
 
+// A 4 ms wall tick (omnileap-fw --tick-us 4000): every budget 4x, by hand
+// from timing_params.hpp, so the 1 kHz table's fit (700 of 1000 us) becomes
+// 2800 of 4000 us; below the real period the real table is used.
+TEST(FirmwareTable, WallTickScalesEveryBudgetByHand) {
+  StageDef t[kNumStages];
+  scaledStageTable(4000000, t);
+  const int64_t want_us[kNumStages] = {400, 400, 400, 800, 200, 400, 120, 80};
+  for (int i = 0; i < kNumStages; ++i) {
+    EXPECT_STREQ(t[i].name, kStageTable[i].name);
+    EXPECT_EQ(t[i].budget_ns, want_us[i] * 1000) << t[i].name;
+    EXPECT_EQ(t[i].rate_div, kStageTable[i].rate_div);
+    EXPECT_EQ(t[i].optional, kStageTable[i].optional);
+  }
+  EXPECT_EQ(worstTickBudget(t), 2800000);
+  scaledStageTable(500000, t);  // faster than real: not allowed, the real table
+  for (int i = 0; i < kNumStages; ++i) EXPECT_EQ(t[i].budget_ns, kStageTable[i].budget_ns);
+  EXPECT_EQ(wallPeriodNs(500000), kT.period_ns);
+}
+
+// The overrun policy at a 4 ms wall tick: 150 us of estimate (over the real
+// 100 us budget) is inside the scaled 400 us; 450 us three ticks in a row
+// still forces the safe state once, on the 3rd.
+TEST(FirmwareTable, ScaledTableKeepsTheOverrunPolicy) {
+  FakeClock c;
+  SafeLog log;
+  SchedulerConfig cfg;
+  cfg.period_ns = 4000000;
+  cfg.max_consecutive_overruns = kT.max_consecutive_overruns;  // 3
+  cfg.on_safe_state = &SafeLog::cb;
+  cfg.safe_ctx = &log;
+  Scheduler s(c, cfg);
+  StageDef t[kNumStages];
+  scaledStageTable(cfg.period_ns, t);
+  FakeStage st[kNumStages];
+  for (int i = 0; i < kNumStages; ++i) {
+    st[i].clock = &c;
+    st[i].costs = {1000};
+    ASSERT_TRUE(s.addStage(t[i], &FakeStage::run, &st[i])) << t[i].name;
+  }
+  st[kStageEstimate].costs = {150000, 150000, 150000, 450000, 450000, 450000};
+  int64_t ideal = 0;
+  for (int k = 0; k < 6; ++k) {
+    c.set(ideal);
+    ideal = s.runTick(ideal);
+    EXPECT_EQ(log.calls, k < 5 ? 0 : 1) << "after tick " << k;
+  }
+  EXPECT_EQ(s.stageWork(kStageEstimate).overruns, 3u);
+  EXPECT_EQ(ideal, 6 * 4000000);
+  TickStats ts;
+  s.readTick(ts);
+  EXPECT_EQ(ts.missed, 0u);
+}
+
 }  // namespace
 }  // namespace omnileap::fw

@@ -1,0 +1,140 @@
+// The two modes that let the firmware run against an emulator that cannot
+// keep 1 kHz (omnileap-fw --tick-us, omnileap-robot-emu --lockstep), on the
+// host, deterministically: FirmwareApp on in-process buses with a fake clock
+// set to each tick's ideal start (every stage measures 0 ns, so no overrun
+// policy interferes), through start-up, stand and one jump.
+//  - A 4 ms wall tick is still 1 ms of robot time: the model trajectory is
+//    bit-identical to the 1 ms run; the scheduler's next ideal start moves
+//    4 ms per tick, it counts no missed tick, and every budget is 4x.
+//  - With the real 1 ms period on the same 4 ms pace, the scheduler counts
+//    3 missed slots per tick after the first (why --tick-us exists).
+//  - The emulator in lockstep (receiveCommandSet + step) finds exactly one
+//    complete command set after every firmware tick, from the first, and the
+//    run is bit-identical to the in-process tick() after every firmware tick.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "drivers/can/inproc_bus.hpp"
+#include "firmware/app/firmware_app.hpp"
+#include "hil/emulator/actuator_emulator.hpp"
+#include "tests/unit/scheduler/fake_clock.hpp"
+
+using namespace omnileap;
+
+namespace {
+
+constexpr int kTicks = 4500;  // start-up ~2.3 s, 0.5 s dwell, one jump, landing
+
+struct FwRun {
+  can::InProcLink l0{"sim0"}, l1{"sim1"}, l2{"sim2"}, l3{"sim3"}, l4{"sim4"};
+  can::CanBus* fw_side[fw::kIoBuses] = {&l0.a(), &l1.a(), &l2.a(), &l3.a(), &l4.a()};
+  can::CanBus* model_side[hil::kEmuBuses] = {&l0.b(), &l1.b(), &l2.b(), &l3.b(), &l4.b()};
+  hil::RobotSimulator sim;
+  std::unique_ptr<hil::ActuatorEmulator> emu;
+  fw::test::FakeClock clock;
+  std::unique_ptr<fw::FirmwareApp> app;
+  int64_t ideal = 0;
+  std::vector<Vec12> q;  // model joint angles after every tick
+  std::vector<double> z;  // model body height after every tick
+  int incomplete_sets = 0;  // lockstep: firmware ticks after which the set was not complete
+
+  explicit FwRun(int64_t wall_period_ns) {
+    sim.resetStanding();
+    emu = std::make_unique<hil::ActuatorEmulator>(sim, model_side);
+    fw::AppConfig cfg;
+    char err[128];
+    EXPECT_TRUE(fw::parseJumpProgram("0:0.1", cfg.program, err, sizeof err)) << err;
+    cfg.startup.hold_ticks = 5;  // the model starts standing (as omnileap-fw --sim)
+    cfg.wall_period_ns = wall_period_ns;
+    app = std::make_unique<fw::FirmwareApp>(fw_side, clock, cfg);
+  }
+  void tick(bool lockstep) {
+    clock.set(ideal);
+    ideal = app->tick(ideal);
+    if (lockstep) {
+      if (emu->receiveCommandSet() && emu->commandsInSet() == kNumJoints)
+        emu->step(1e-3);
+      else
+        ++incomplete_sets;
+    } else {
+      emu->tick(1e-3);
+    }
+    q.push_back(sim.truth().q);
+    z.push_back(sim.truth().position.z());
+  }
+  void run(int n, bool lockstep) {
+    for (int i = 0; i < n; ++i) tick(lockstep);
+  }
+};
+
+// First tick at which two trajectories differ (-1: none).
+int firstDifference(const FwRun& a, const FwRun& b) {
+  if (a.q.size() != b.q.size()) return 0;
+  for (size_t k = 0; k < a.q.size(); ++k)
+    if (a.q[k] != b.q[k] || a.z[k] != b.z[k]) return int(k);
+  return -1;
+}
+
+void expectOneJumpLandedNeverSafe(const FwRun& r) {
+  EXPECT_EQ(r.app->mode(), fw::AppMode::kRun);
+  EXPECT_FALSE(r.app->supervisor().safe());
+  EXPECT_EQ(r.app->jumpsIssued(), 1);
+  EXPECT_EQ(r.app->controller().status().jumps_started, 1);
+  EXPECT_EQ(r.app->controller().status().jumps_landed, 1);
+}
+
+TEST(WallTick, FourMsWallTickIsStillOneMsOfRobotTime) {
+  auto ref = std::make_unique<FwRun>(1000000);
+  auto slow = std::make_unique<FwRun>(4000000);
+  ref->run(kTicks, false);
+  slow->run(kTicks, false);
+  expectOneJumpLandedNeverSafe(*ref);
+  expectOneJumpLandedNeverSafe(*slow);
+  EXPECT_EQ(firstDifference(*ref, *slow), -1) << "the wall tick changed the robot's behaviour";
+
+  const fw::Scheduler& s = slow->app->scheduler();
+  EXPECT_EQ(s.periodNs(), 4000000);
+  EXPECT_EQ(slow->ideal, int64_t(kTicks) * 4000000) << "next ideal start: 4 ms per tick";
+  fw::TickStats ts;
+  s.readTick(ts);
+  EXPECT_EQ(ts.missed, 0u);
+  EXPECT_EQ(ts.max_jitter_ns, 0);
+  for (int i = 0; i < s.stageCount(); ++i)
+    EXPECT_EQ(s.stage(i).budget_ns, 4 * fw::kStageTable[i].budget_ns) << s.stage(i).name;
+  // The real-time run keeps the table's budgets.
+  for (int i = 0; i < ref->app->scheduler().stageCount(); ++i)
+    EXPECT_EQ(ref->app->scheduler().stage(i).budget_ns, fw::kStageTable[i].budget_ns);
+}
+
+TEST(WallTick, RealPeriodOnAFourMsPaceMissesThreeSlotsPerTick) {
+  auto r = std::make_unique<FwRun>(1000000);
+  const int n = 10;
+  for (int k = 0; k < n; ++k) {
+    // Tick k starts at 4 k ms; the scheduler expected it at its own ideal
+    // (0, then 1 ms, then each time the late start + 1 ms: 5, 9, ... ms).
+    r->clock.set(int64_t(k) * 4000000);
+    r->ideal = r->app->tick(r->ideal);
+    EXPECT_EQ(r->ideal, int64_t(k) * 4000000 + 1000000) << k;
+    r->emu->tick(1e-3);
+  }
+  // Tick 0 on time (ideal 0); ticks 1..9 each 3 ms late: 3 whole slots missed each.
+  fw::TickStats ts;
+  r->app->scheduler().readTick(ts);
+  EXPECT_EQ(ts.missed, uint64_t(3 * (n - 1)));
+  EXPECT_EQ(ts.max_jitter_ns, 3000000);
+}
+
+TEST(Lockstep, EmulatorInLockstepGivesTheInProcessRun) {
+  auto ref = std::make_unique<FwRun>(1000000);
+  auto lock = std::make_unique<FwRun>(1000000);
+  ref->run(kTicks, false);
+  lock->run(kTicks, true);
+  EXPECT_EQ(lock->incomplete_sets, 0) << "a firmware tick that did not send one command to every motor";
+  EXPECT_EQ(lock->emu->ticks(), kTicks);
+  expectOneJumpLandedNeverSafe(*lock);
+  EXPECT_EQ(firstDifference(*ref, *lock), -1);
+}
+
+}  // namespace
