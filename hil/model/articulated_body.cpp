@@ -19,21 +19,19 @@
 
 #include <cmath>
 
+#include "hil/model/aba_blocks.hpp"
+#include "hil/model/articulated_body_legs.hpp"
+
 namespace omnileap::hil {
 
 using dyn::kNumLinks;
 
 namespace {
 
-using M3 = double[3][3];
-
-// A symmetric 3x3 as its 6 distinct entries: 00 11 22 01 02 12.
-struct Sym3 {
-  double d[6];
-  static constexpr int index(int i, int l) { return i == l ? i : i + l + 2; }  // 01 -> 3, 02 -> 4, 12 -> 5
-  double& at(int i, int l) { return d[index(i, l)]; }
-  double at(int i, int l) const { return d[index(i, l)]; }
-};
+using aba::ArtInertia;
+using aba::M3;
+using aba::Motion;
+using aba::Sym3;
 
 // E = Rot(AX, th)^T, th = -axis_sign q: parent -> child coordinates mixes
 // the two coordinates J, K other than the axis:
@@ -87,44 +85,23 @@ struct Axis {
   }
 };
 
-struct Motion {  // [w; v] (motion) or [n; f] (force), as two 3-vectors
-  Vec3 w = Vec3::Zero(), v = Vec3::Zero();
-};
-
-// Symmetric 6x6 articulated inertia [A B; B^T D]: A and D kept as their 6
-// distinct entries each (21 numbers in all, not 36), so the rank-1 downdate,
-// the rotation and the shift to the parent never touch a duplicate.
-struct ArtInertia {
-  Sym3 A, D;
-  M3 B;
-
-  void setRigid(const spatial::RigidInertia& I) {
-    const Mat3& Ib = I.Ibar;
-    A.d[0] = Ib(0, 0), A.d[1] = Ib(1, 1), A.d[2] = Ib(2, 2);
-    A.d[3] = Ib(0, 1), A.d[4] = Ib(0, 2), A.d[5] = Ib(1, 2);
-    D.d[0] = D.d[1] = D.d[2] = I.m;
-    D.d[3] = D.d[4] = D.d[5] = 0.0;
-    const Vec3& h = I.h;  // B = skew(h)
-    B[0][0] = 0.0, B[0][1] = -h.z(), B[0][2] = h.y();
-    B[1][0] = h.z(), B[1][1] = 0.0, B[1][2] = -h.x();
-    B[2][0] = -h.y(), B[2][1] = h.x(), B[2][2] = 0.0;
-  }
-  // I m for an m with no AX component in either half (the c = v x vJ of a
-  // revolute joint about AX): 4 columns of the 6 take part.
-  template <int AX>
-  Motion mulNoAxis(const Motion& m) const {
-    constexpr int J = (AX + 1) % 3, K = (AX + 2) % 3;
-    const double wj = m.w[J], wk = m.w[K], vj = m.v[J], vk = m.v[K];
-    Motion r;
-    r.w[0] = A.at(0, J) * wj + A.at(0, K) * wk + B[0][J] * vj + B[0][K] * vk;
-    r.w[1] = A.at(1, J) * wj + A.at(1, K) * wk + B[1][J] * vj + B[1][K] * vk;
-    r.w[2] = A.at(2, J) * wj + A.at(2, K) * wk + B[2][J] * vj + B[2][K] * vk;
-    r.v[0] = B[J][0] * wj + B[K][0] * wk + D.at(0, J) * vj + D.at(0, K) * vk;
-    r.v[1] = B[J][1] * wj + B[K][1] * wk + D.at(1, J) * vj + D.at(1, K) * vk;
-    r.v[2] = B[J][2] * wj + B[K][2] * wk + D.at(2, J) * vj + D.at(2, K) * vk;
-    return r;
-  }
-};
+// I m for an m with no AX component in either half (the c = v x vJ of a
+// revolute joint about AX): 4 columns of the 6 take part.
+template <int AX>
+Motion mulNoAxis(const ArtInertia& I, const Motion& m) {
+  constexpr int J = (AX + 1) % 3, K = (AX + 2) % 3;
+  const Sym3 &A = I.A, &D = I.D;
+  const M3& B = I.B;
+  const double wj = m.w[J], wk = m.w[K], vj = m.v[J], vk = m.v[K];
+  Motion r;
+  r.w[0] = A.at(0, J) * wj + A.at(0, K) * wk + B[0][J] * vj + B[0][K] * vk;
+  r.w[1] = A.at(1, J) * wj + A.at(1, K) * wk + B[1][J] * vj + B[1][K] * vk;
+  r.w[2] = A.at(2, J) * wj + A.at(2, K) * wk + B[2][J] * vj + B[2][K] * vk;
+  r.v[0] = B[J][0] * wj + B[K][0] * wk + D.at(0, J) * vj + D.at(0, K) * vk;
+  r.v[1] = B[J][1] * wj + B[K][1] * wk + D.at(1, J) * vj + D.at(1, K) * vk;
+  r.v[2] = B[J][2] * wj + B[K][2] * wk + D.at(2, J) * vj + D.at(2, K) * vk;
+  return r;
+}
 
 // parent += X^T I X with X = [E 0; -E S  E], S = skew(r). With primes for
 // blocks rotated into parent axes (A' = E^T A E, ...) and G = S D':
@@ -169,50 +146,8 @@ void addToParent(const CosSin& e, const Vec3& r, const ArtInertia& I, ArtInertia
   for (int i = 0; i < 6; ++i) parent.D.d[i] += Dr.d[i];
 }
 
-// x = A^{-1} b for the symmetric positive definite 6x6 articulated inertia
-// of the trunk, by a plain Cholesky factorisation (Eigen's LLT trips
-// -Wmaybe-uninitialized inside its AVX-512 reductions).
-Vec6 solveSpd6(const ArtInertia& I, const Vec6& b) {
-  double A[6][6];
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      A[r][c] = I.A.at(r, c);
-      A[r][c + 3] = I.B[r][c];
-      A[r + 3][c] = I.B[c][r];
-      A[r + 3][c + 3] = I.D.at(r, c);
-    }
-  double L[6][6] = {};
-  for (int j = 0; j < 6; ++j) {
-    double d = A[j][j];
-    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
-    L[j][j] = std::sqrt(d);
-    const double inv = 1.0 / L[j][j];
-    for (int i = j + 1; i < 6; ++i) {
-      double x = A[i][j];
-      for (int k = 0; k < j; ++k) x -= L[i][k] * L[j][k];
-      L[i][j] = x * inv;
-    }
-  }
-  Vec6 y;
-  for (int i = 0; i < 6; ++i) {
-    double x = b[i];
-    for (int k = 0; k < i; ++k) x -= L[i][k] * y[k];
-    y[i] = x / L[i][i];
-  }
-  for (int i = 5; i >= 0; --i) {
-    double x = y[i];
-    for (int k = i + 1; k < 6; ++k) x -= L[k][i] * y[k];
-    y[i] = x / L[i][i];
-  }
-  return y;
-}
-
-// v x* (I v) for a rigid inertia: the velocity-product bias force.
-Motion rigidBias(const spatial::RigidInertia& I, const Motion& v) {
-  const Vec3 n = I.Ibar * v.w + I.h.cross(v.v);
-  const Vec3 f = I.m * v.v - I.h.cross(v.w);
-  return {v.w.cross(n) + v.v.cross(f), v.w.cross(f)};
-}
+using aba::rigidBias;
+using aba::solveSpd6;
 
 // Per-link work space of one ABA call.
 struct LinkWork {
@@ -259,7 +194,7 @@ void backwardInertia(const dyn::LinkModel& l, double tau, LinkWork& w, ArtInerti
   I.D.d[3] -= Wb[0] * Ub[1], I.D.d[4] -= Wb[0] * Ub[2], I.D.d[5] -= Wb[1] * Ub[2];
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 3; ++k) I.B[i][k] -= Wa[i] * Ub[k];
-  Motion pa = I.mulNoAxis<AX>(w.c);
+  Motion pa = mulNoAxis<AX>(I, w.c);
   const double du = w.Dinv * w.u;
   pa.w += w.pA.w + du * w.U.w;
   pa.v += w.pA.v + du * w.U.v;
@@ -299,6 +234,15 @@ void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const V
 
 void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const JointTrig& trig, const Vec12& tau,
                      const Vec3 foot_force_world[4], dyn::VecV& vdot) {
+  const LegBatchAba legs(m);
+  if (legs.usable())
+    legs.forwardDynamics(m, s, trig, tau, foot_force_world, vdot);
+  else
+    forwardDynamicsPerLink(m, s, trig, tau, foot_force_world, vdot);
+}
+
+void forwardDynamicsPerLink(const dyn::RobotModel& m, const dyn::RobotState& s, const JointTrig& trig,
+                            const Vec12& tau, const Vec3 foot_force_world[4], dyn::VecV& vdot) {
   LinkWork w[kNumLinks];
   // th = -axis_sign q: cos th = cos q, sin th = -axis_sign sin q.
   for (int k = 0; k < kNumLinks; ++k) w[k].e = {trig.c[k], -m.link(k).axis_sign * trig.s[k]};

@@ -21,9 +21,15 @@ struct JointTrig {
 };
 JointTrig jointTrig(const Vec12& q);
 // The same as above with the joint angles' cos/sin supplied (trig must be
-// jointTrig(s.q)).
+// jointTrig(s.q)). Both run the four legs together (LegBatchAba of
+// articulated_body_legs.hpp; a caller that runs many steps keeps one
+// LegBatchAba instead) when the legs share one topology, else link by link.
 void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const JointTrig& trig, const Vec12& tau,
                      const Vec3 foot_force_world[4], dyn::VecV& vdot);
+// The link-by-link algorithm (any tree of coordinate-axis revolute joints):
+// the reference of the four-legs-at-once version.
+void forwardDynamicsPerLink(const dyn::RobotModel& m, const dyn::RobotState& s, const JointTrig& trig,
+                            const Vec12& tau, const Vec3 foot_force_world[4], dyn::VecV& vdot);
 
 // Semi-implicit Euler: velocities first (v += vdot dt), then positions with
 // the NEW velocities: q += qd dt, position += R v_body dt (R before the

@@ -284,7 +284,10 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
   computeActuators(cmd, h);
 
   dyn::VecV vdot;
-  forwardDynamics(model_, state_, trig, tau_applied_, foot_force, vdot);
+  if (aba_.usable())
+    aba_.forwardDynamics(model_, state_, trig, tau_applied_, foot_force, vdot);
+  else
+    forwardDynamicsPerLink(model_, state_, trig, tau_applied_, foot_force, vdot);
   if (body_forces) {
     // ABA only takes foot forces; a fallen robot's trunk/knee forces go in
     // through the mass matrix (vdot is linear in the generalized force).

@@ -16,6 +16,7 @@
 #include "control/common/robot_io.hpp"
 #include "control/dynamics/robot_model.hpp"
 #include "control/kinematics/leg_kinematics.hpp"
+#include "hil/model/articulated_body_legs.hpp"
 #include "hil/sim/actuator_model.hpp"
 #include "hil/sim/contact_model.hpp"
 #include "hil/sim/imu_model.hpp"
@@ -98,6 +99,7 @@ class RobotSimulator {
   SimConfig cfg_;
   config::SimContactParams law_;
   dyn::RobotModel model_;
+  LegBatchAba aba_{model_};  // the model's lane constants for the four-legs-at-once ABA
   kin::LegParams legs_[kNumLegs];
   ActuatorParams act_[kNumJoints];
   Vec3 trunk_points_[kNumTrunkPoints];

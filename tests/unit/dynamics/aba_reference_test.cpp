@@ -14,6 +14,7 @@
 #include "control/dynamics/robot_model.hpp"
 #include "dyn_test_util.hpp"
 #include "hil/model/articulated_body.hpp"
+#include "hil/model/articulated_body_legs.hpp"
 
 using namespace omnileap;
 
@@ -122,4 +123,49 @@ TEST(AbaReference, FlightWithoutFootForcesEqualsTextbook) {
     const dyn::VecV ref = textbookAba(m, s, tau, zero);
     EXPECT_LT((fast - ref).lpNorm<Eigen::Infinity>() / (1.0 + ref.lpNorm<Eigen::Infinity>()), 1e-12);
   }
+}
+
+// The four-legs-at-once ABA (SIMD lanes) against the link-by-link one and
+// the textbook: the same formulas, so equal to rounding, on random states
+// with and without foot forces; and its topology check accepts this robot.
+TEST(AbaReference, FourLegLanesEqualLinkByLinkAndTextbook) {
+  const dyn::RobotModel m;
+  const hil::LegBatchAba legs(m);
+  ASSERT_TRUE(legs.usable());
+  std::mt19937 rng(44);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const dyn::RobotState s = dyntest::randomState(rng, trial % 3 == 0 ? 3.0 : 1.0);
+    Vec12 tau;
+    for (int j = 0; j < 12; ++j) tau[j] = 20.0 * U(rng);
+    Vec3 f[4];
+    for (int leg = 0; leg < 4; ++leg) f[leg] = Vec3(30 * U(rng), 30 * U(rng), 60 + 60 * U(rng));
+    const bool flight = trial % 4 == 1;
+    const hil::JointTrig trig = hil::jointTrig(s.q);
+    dyn::VecV lanes, per_link, via_model;
+    legs.forwardDynamics(m, s, trig, tau, flight ? nullptr : f, lanes);
+    hil::forwardDynamicsPerLink(m, s, trig, tau, flight ? nullptr : f, per_link);
+    hil::forwardDynamics(m, s, trig, tau, flight ? nullptr : f, via_model);
+    const Vec3 zero[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+    const dyn::VecV ref = textbookAba(m, s, tau, flight ? zero : f);
+    const double scale = 1.0 + ref.lpNorm<Eigen::Infinity>();
+    const double err = (lanes - per_link).lpNorm<Eigen::Infinity>() / scale;
+    worst = std::max(worst, err);
+    EXPECT_LT(err, 1e-12) << "trial " << trial;
+    EXPECT_LT((lanes - ref).lpNorm<Eigen::Infinity>() / scale, 1e-12) << "trial " << trial;
+    EXPECT_EQ((lanes - via_model).norm(), 0.0);  // forwardDynamics takes the lane path here
+  }
+  std::printf("  four-leg lanes vs link-by-link ABA worst relative difference: %.3g\n", worst);
+}
+
+// A tree whose legs differ (one knee about x instead of y) is refused.
+TEST(AbaReference, LaneAbaRefusesLegsOfDifferentTopology) {
+  dyn::RobotModel m;
+  hil::LegBatchAba ok(m);
+  EXPECT_TRUE(ok.usable());
+  // RobotModel has no public setter for a link: a const_cast on a copy is
+  // the test's way to make a leg different.
+  const_cast<dyn::LinkModel&>(m.link(dyn::kneeLink(2))).axis_index = 0;
+  EXPECT_FALSE(hil::LegBatchAba(m).usable());
 }

@@ -1,0 +1,357 @@
+// Featherstone's articulated-body algorithm with the four legs in SIMD
+// lanes (structure of arrays, lane = leg). The tree is trunk -> 4 x (abad
+// -> hip -> knee) and every leg has the same joint axes and signs, so one
+// tree level of all four legs is one pass over 4-wide lanes: the same
+// coordinate-axis Givens rotations, 21-number articulated inertias and
+// closed-form shift to the parent as the link-by-link version
+// (articulated_body.cpp, which documents the formulas), with the axis a
+// template parameter per level. Only the trunk (its 6x6 solve, and the sum
+// of the four abads' contributions) is scalar.
+#include "hil/model/articulated_body_legs.hpp"
+
+#include "hil/model/aba_blocks.hpp"
+#include "hil/model/articulated_body.hpp"
+
+namespace omnileap::hil {
+
+namespace {
+
+using L = LegLanes;
+
+struct V3 {  // a 3-vector per lane
+  L x[3];
+  L& operator[](int i) { return x[i]; }
+  const L& operator[](int i) const { return x[i]; }
+};
+inline V3 operator+(const V3& a, const V3& b) { return {{a[0] + b[0], a[1] + b[1], a[2] + b[2]}}; }
+inline V3 operator-(const V3& a, const V3& b) { return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; }
+inline V3 operator*(const L& s, const V3& a) { return {{s * a[0], s * a[1], s * a[2]}}; }
+inline V3 operator*(double s, const V3& a) { return {{s * a[0], s * a[1], s * a[2]}}; }
+inline V3& operator+=(V3& a, const V3& b) {
+  for (int i = 0; i < 3; ++i) a[i] += b[i];
+  return a;
+}
+inline V3& operator-=(V3& a, const V3& b) {
+  for (int i = 0; i < 3; ++i) a[i] -= b[i];
+  return a;
+}
+inline V3 cross(const V3& a, const V3& b) {
+  return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+}
+inline L dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline V3 broadcast(const Vec3& x) { return {{L::Constant(x[0]), L::Constant(x[1]), L::Constant(x[2])}}; }
+inline void setZero(V3& a) {
+  for (auto& x : a.x) x.setZero();
+}
+
+struct Mo {  // [w; v] (motion) or [n; f] (force) per lane
+  V3 w, v;
+};
+
+struct S6 {  // symmetric 3x3 per lane: 00 11 22 01 02 12
+  L d[6];
+  L& at(int i, int l) { return d[aba::Sym3::index(i, l)]; }
+  const L& at(int i, int l) const { return d[aba::Sym3::index(i, l)]; }
+};
+
+struct Art {  // articulated inertia [A B; B^T D] per lane
+  S6 A, D;
+  L B[3][3];
+  void setZero() {
+    for (auto& x : A.d) x.setZero();
+    for (auto& x : D.d) x.setZero();
+    for (auto& r : B)
+      for (auto& x : r) x.setZero();
+  }
+};
+
+struct Rot {  // E = Rot(AX, th)^T, th = -axis_sign q
+  L c, s;
+};
+
+template <int AX>
+struct Ax {
+  static constexpr int J = (AX + 1) % 3, K = (AX + 2) % 3;
+
+  static V3 toChild(const Rot& e, const V3& x) {
+    V3 y;
+    y[AX] = x[AX];
+    y[J] = e.c * x[J] - e.s * x[K];
+    y[K] = e.s * x[J] + e.c * x[K];
+    return y;
+  }
+  static V3 toParent(const Rot& e, const V3& x) {
+    V3 y;
+    y[AX] = x[AX];
+    y[J] = e.c * x[J] + e.s * x[K];
+    y[K] = -e.s * x[J] + e.c * x[K];
+    return y;
+  }
+  static void congruenceGeneral(const Rot& e, const L (&M)[3][3], L (&O)[3][3]) {
+    for (int col = 0; col < 3; ++col) {
+      O[AX][col] = M[AX][col];
+      O[J][col] = e.c * M[J][col] + e.s * M[K][col];
+      O[K][col] = -e.s * M[J][col] + e.c * M[K][col];
+    }
+    for (int row = 0; row < 3; ++row) {
+      const L a = O[row][J], b = O[row][K];
+      O[row][J] = e.c * a + e.s * b;
+      O[row][K] = -e.s * a + e.c * b;
+    }
+  }
+  static void congruenceSymmetric(const Rot& e, const S6& M, S6& O) {
+    const L cc = e.c * e.c, ss = e.s * e.s, cs = e.c * e.s;
+    const L &mjj = M.at(J, J), &mkk = M.at(K, K), &mjk = M.at(J, K);
+    const L &maj = M.at(AX, J), &mak = M.at(AX, K);
+    O.at(AX, AX) = M.at(AX, AX);
+    O.at(AX, J) = e.c * maj + e.s * mak;
+    O.at(AX, K) = -e.s * maj + e.c * mak;
+    O.at(J, J) = cc * mjj + 2.0 * cs * mjk + ss * mkk;
+    O.at(K, K) = ss * mjj - 2.0 * cs * mjk + cc * mkk;
+    O.at(J, K) = cs * (mkk - mjj) + (cc - ss) * mjk;
+  }
+  // I m for an m without AX components (c = v x vJ): 4 of the 6 columns.
+  static Mo mulNoAxis(const Art& I, const Mo& m) {
+    const L &wj = m.w[J], &wk = m.w[K], &vj = m.v[J], &vk = m.v[K];
+    Mo r;
+    for (int i = 0; i < 3; ++i) {
+      r.w[i] = I.A.at(i, J) * wj + I.A.at(i, K) * wk + I.B[i][J] * vj + I.B[i][K] * vk;
+      r.v[i] = I.B[J][i] * wj + I.B[K][i] * wk + I.D.at(i, J) * vj + I.D.at(i, K) * vk;
+    }
+    return r;
+  }
+};
+
+// parent += X^T I X (the closed form of articulated_body.cpp's addToParent).
+template <int AX>
+void addToParent(const Rot& e, const V3& r, const Art& I, Art& parent) {
+  S6 Ar, Dr;
+  L Br[3][3];
+  Ax<AX>::congruenceSymmetric(e, I.A, Ar);
+  Ax<AX>::congruenceGeneral(e, I.B, Br);
+  Ax<AX>::congruenceSymmetric(e, I.D, Dr);
+  const L &rx = r[0], &ry = r[1], &rz = r[2];
+  L K[3][3];
+  for (int l = 0; l < 3; ++l) {
+    const L& d0 = Dr.at(0, l);
+    const L& d1 = Dr.at(1, l);
+    const L& d2 = Dr.at(2, l);
+    const L g0 = -rz * d1 + ry * d2;
+    const L g1 = rz * d0 - rx * d2;
+    const L g2 = -ry * d0 + rx * d1;
+    parent.B[0][l] += Br[0][l] + g0;
+    parent.B[1][l] += Br[1][l] + g1;
+    parent.B[2][l] += Br[2][l] + g2;
+    K[0][l] = Br[0][l] + 0.5 * g0;
+    K[1][l] = Br[1][l] + 0.5 * g1;
+    K[2][l] = Br[2][l] + 0.5 * g2;
+  }
+  L P[3][3];
+  for (int i = 0; i < 3; ++i) {
+    P[i][0] = K[i][1] * rz - K[i][2] * ry;
+    P[i][1] = K[i][2] * rx - K[i][0] * rz;
+    P[i][2] = K[i][0] * ry - K[i][1] * rx;
+  }
+  parent.A.d[0] += Ar.d[0] - 2.0 * P[0][0];
+  parent.A.d[1] += Ar.d[1] - 2.0 * P[1][1];
+  parent.A.d[2] += Ar.d[2] - 2.0 * P[2][2];
+  parent.A.d[3] += Ar.d[3] - P[0][1] - P[1][0];
+  parent.A.d[4] += Ar.d[4] - P[0][2] - P[2][0];
+  parent.A.d[5] += Ar.d[5] - P[1][2] - P[2][1];
+  for (int i = 0; i < 6; ++i) parent.D.d[i] += Dr.d[i];
+}
+
+// Work space of one level (the four links of one depth) in one call.
+struct Level {
+  Rot e;
+  Mo v, c, pA, U;
+  Art IA;
+  L Dinv, u;
+};
+
+V3 lanesOf(const LegLanes (&x)[3]) { return {{x[0], x[1], x[2]}}; }
+
+// Pass 1: velocity, c = v x vJ, rigid inertia and bias force of a level.
+template <int AX>
+void forwardVelocity(const LegLevelModel& lm, const L& qd, const Mo& vp, Level& w) {
+  using X = Ax<AX>;
+  const V3 r = lanesOf(lm.r);
+  w.v.w = X::toChild(w.e, vp.w);
+  w.v.v = X::toChild(w.e, vp.v - cross(r, vp.w));
+  const L wj = lm.sign * qd;
+  w.v.w[AX] += wj;
+  w.c.w[AX].setZero(), w.c.w[X::J] = wj * w.v.w[X::K], w.c.w[X::K] = -wj * w.v.w[X::J];
+  w.c.v[AX].setZero(), w.c.v[X::J] = wj * w.v.v[X::K], w.c.v[X::K] = -wj * w.v.v[X::J];
+  // Rigid inertia [Ibar skew(h); skew(h)^T m].
+  for (int i = 0; i < 6; ++i) w.IA.A.d[i] = lm.I[i];
+  for (int i = 0; i < 3; ++i) w.IA.D.d[i] = lm.m;
+  for (int i = 3; i < 6; ++i) w.IA.D.d[i].setZero();
+  const V3 h = lanesOf(lm.h);
+  w.IA.B[0][0].setZero(), w.IA.B[0][1] = -h[2], w.IA.B[0][2] = h[1];
+  w.IA.B[1][0] = h[2], w.IA.B[1][1].setZero(), w.IA.B[1][2] = -h[0];
+  w.IA.B[2][0] = -h[1], w.IA.B[2][1] = h[0], w.IA.B[2][2].setZero();
+  // Bias force v x* (I v).
+  const V3& om = w.v.w;
+  const S6& Ib = w.IA.A;
+  V3 n = cross(h, w.v.v);
+  for (int i = 0; i < 3; ++i) n[i] += Ib.at(i, 0) * om[0] + Ib.at(i, 1) * om[1] + Ib.at(i, 2) * om[2];
+  const V3 f = lm.m * w.v.v - cross(h, om);
+  w.pA.w = cross(om, n) + cross(w.v.v, f);
+  w.pA.v = cross(om, f);
+}
+
+// Pass 2: Ia = IA - U U^T / D, pa = pA + Ia c + U u / D, handed to the parent.
+template <int AX>
+void backwardInertia(const LegLevelModel& lm, const L& tau, Level& w, Art& IAp, Mo& pAp) {
+  using X = Ax<AX>;
+  Art& I = w.IA;
+  const double sg = lm.sign;
+  const V3 Ua{{I.A.at(0, AX), I.A.at(1, AX), I.A.at(2, AX)}};
+  const V3 Ub{{I.B[AX][0], I.B[AX][1], I.B[AX][2]}};
+  w.U = {sg * Ua, sg * Ub};
+  w.Dinv = (I.A.at(AX, AX) + lm.armature).inverse();
+  w.u = tau - sg * w.pA.w[AX];
+  const V3 Wa = w.Dinv * Ua, Wb = w.Dinv * Ub;
+  I.A.d[0] -= Wa[0] * Ua[0], I.A.d[1] -= Wa[1] * Ua[1], I.A.d[2] -= Wa[2] * Ua[2];
+  I.A.d[3] -= Wa[0] * Ua[1], I.A.d[4] -= Wa[0] * Ua[2], I.A.d[5] -= Wa[1] * Ua[2];
+  I.D.d[0] -= Wb[0] * Ub[0], I.D.d[1] -= Wb[1] * Ub[1], I.D.d[2] -= Wb[2] * Ub[2];
+  I.D.d[3] -= Wb[0] * Ub[1], I.D.d[4] -= Wb[0] * Ub[2], I.D.d[5] -= Wb[1] * Ub[2];
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) I.B[i][k] -= Wa[i] * Ub[k];
+  Mo pa = X::mulNoAxis(I, w.c);
+  const L du = w.Dinv * w.u;
+  pa.w += w.pA.w + du * w.U.w;
+  pa.v += w.pA.v + du * w.U.v;
+  const V3 r = lanesOf(lm.r);
+  const V3 ff = X::toParent(w.e, pa.v);
+  pAp.w += X::toParent(w.e, pa.w) + cross(r, ff);
+  pAp.v += ff;
+  addToParent<AX>(w.e, r, I, IAp);
+}
+
+// Pass 3: acceleration and joint acceleration of a level.
+template <int AX>
+L forwardAcceleration(const LegLevelModel& lm, const Mo& ap, const Level& w, Mo& a) {
+  using X = Ax<AX>;
+  const V3 r = lanesOf(lm.r);
+  a.w = X::toChild(w.e, ap.w) + w.c.w;
+  a.v = X::toChild(w.e, ap.v - cross(r, ap.w)) + w.c.v;
+  const L qdd = w.Dinv * (w.u - dot(w.U.w, a.w) - dot(w.U.v, a.v));
+  a.w[AX] += lm.sign * qdd;
+  return qdd;
+}
+
+// Joint k of every leg as lanes: x[k], x[3 + k], x[6 + k], x[9 + k].
+L gatherLevel(const double* x, int k) { return L(x[k], x[3 + k], x[6 + k], x[9 + k]); }
+
+double laneSum(const L& x) { return (x[0] + x[1]) + (x[2] + x[3]); }
+
+}  // namespace
+
+LegBatchAba::LegBatchAba(const dyn::RobotModel& m) {
+  usable_ = true;
+  for (int lv = 0; lv < 3; ++lv) {
+    LegLevelModel& lm = level_[lv];
+    lm.axis = m.link(lv).axis_index;
+    lm.sign = m.link(lv).axis_sign;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const dyn::LinkModel& l = m.link(3 * leg + lv);
+      const int parent = lv == 0 ? -1 : 3 * leg + lv - 1;
+      if (l.parent != parent || l.axis_index != lm.axis || l.axis_sign != lm.sign) usable_ = false;
+      const Mat3& Ib = l.inertia.Ibar;
+      for (int i = 0; i < 3; ++i) {
+        lm.r[i][leg] = l.joint_location[i];
+        lm.h[i][leg] = l.inertia.h[i];
+        foot_[i][leg] = m.footOffset(leg)[i];
+      }
+      lm.m[leg] = l.inertia.m;
+      lm.I[0][leg] = Ib(0, 0), lm.I[1][leg] = Ib(1, 1), lm.I[2][leg] = Ib(2, 2);
+      lm.I[3][leg] = Ib(0, 1), lm.I[4][leg] = Ib(0, 2), lm.I[5][leg] = Ib(1, 2);
+      lm.armature[leg] = l.armature;
+    }
+  }
+}
+
+void LegBatchAba::forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const JointTrig& trig,
+                                  const Vec12& tau, const Vec3 foot_force_world[4], dyn::VecV& vdot) const {
+  Level w[3];
+  for (int lv = 0; lv < 3; ++lv) {
+    // th = -axis_sign q: cos th = cos q, sin th = -axis_sign sin q.
+    w[lv].e = {gatherLevel(trig.c, lv), -level_[lv].sign * gatherLevel(trig.s, lv)};
+  }
+  const aba::Motion v0{s.omega_body, s.v_body};
+  const Mo v0l{broadcast(v0.w), broadcast(v0.v)};
+#define OMNILEAP_AXIS_DISPATCH(ax, call) \
+  switch (ax) {                          \
+    case 0: call(0); break;              \
+    case 1: call(1); break;              \
+    default: call(2); break;             \
+  }
+
+  for (int lv = 0; lv < 3; ++lv) {
+    const L qd = gatherLevel(s.qd.data(), lv);
+    const Mo& vp = lv == 0 ? v0l : w[lv - 1].v;
+#define OMNILEAP_CALL(AX) forwardVelocity<AX>(level_[lv], qd, vp, w[lv])
+    OMNILEAP_AXIS_DISPATCH(level_[lv].axis, OMNILEAP_CALL)
+#undef OMNILEAP_CALL
+  }
+  if (foot_force_world != nullptr) {
+    // World force into knee-link coordinates: E_knee E_hip E_abad R_body^T f.
+    const Mat3 Rt = s.orientation.conjugate().toRotationMatrix();
+    V3 fw;
+    for (int i = 0; i < 3; ++i)
+      fw[i] = L(foot_force_world[0][i], foot_force_world[1][i], foot_force_world[2][i], foot_force_world[3][i]);
+    V3 f;
+    for (int i = 0; i < 3; ++i) f[i] = Rt(i, 0) * fw[0] + Rt(i, 1) * fw[1] + Rt(i, 2) * fw[2];
+    for (int lv = 0; lv < 3; ++lv) {
+#define OMNILEAP_CALL(AX) f = Ax<AX>::toChild(w[lv].e, f)
+      OMNILEAP_AXIS_DISPATCH(level_[lv].axis, OMNILEAP_CALL)
+#undef OMNILEAP_CALL
+    }
+    w[2].pA.w -= cross(lanesOf(foot_), f);
+    w[2].pA.v -= f;
+  }
+
+  // Pass 2: knees into hips into abads; the abads' shares summed into the trunk.
+  Art IAc;
+  IAc.setZero();
+  Mo pAc;
+  setZero(pAc.w), setZero(pAc.v);
+  for (int lv = 2; lv >= 0; --lv) {
+    const L t = gatherLevel(tau.data(), lv);
+    Art& IAp = lv == 0 ? IAc : w[lv - 1].IA;
+    Mo& pAp = lv == 0 ? pAc : w[lv - 1].pA;
+#define OMNILEAP_CALL(AX) backwardInertia<AX>(level_[lv], t, w[lv], IAp, pAp)
+    OMNILEAP_AXIS_DISPATCH(level_[lv].axis, OMNILEAP_CALL)
+#undef OMNILEAP_CALL
+  }
+  aba::ArtInertia IA0;
+  IA0.setRigid(m.baseInertia());
+  aba::Motion pA0 = aba::rigidBias(m.baseInertia(), v0);
+  for (int i = 0; i < 6; ++i) {
+    IA0.A.d[i] += laneSum(IAc.A.d[i]);
+    IA0.D.d[i] += laneSum(IAc.D.d[i]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) IA0.B[i][k] += laneSum(IAc.B[i][k]);
+    pA0.w[i] += laneSum(pAc.w[i]);
+    pA0.v[i] += laneSum(pAc.v[i]);
+  }
+
+  // Pass 3: trunk acceleration, then the levels root to leaves.
+  const Vec6 a0v = aba::solveSpd6(IA0, -spatial::make6(pA0.w, pA0.v));
+  const Mo a0l{broadcast(a0v.head<3>()), broadcast(a0v.tail<3>())};
+  Mo a[3];
+  for (int lv = 0; lv < 3; ++lv) {
+    const Mo& ap = lv == 0 ? a0l : a[lv - 1];
+    L qdd;
+#define OMNILEAP_CALL(AX) qdd = forwardAcceleration<AX>(level_[lv], ap, w[lv], a[lv])
+    OMNILEAP_AXIS_DISPATCH(level_[lv].axis, OMNILEAP_CALL)
+#undef OMNILEAP_CALL
+    for (int leg = 0; leg < kNumLegs; ++leg) vdot[6 + 3 * leg + lv] = qdd[leg];
+  }
+#undef OMNILEAP_AXIS_DISPATCH
+  vdot.head<6>() = a0v - m.gravityBaseAcceleration(s);
+}
+
+}  // namespace omnileap::hil

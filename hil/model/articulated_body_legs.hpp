@@ -1,0 +1,46 @@
+// The articulated-body algorithm with the four legs run together: the legs
+// have the same topology (trunk -> abad -> hip -> knee, the same joint axes
+// and signs), only their numbers differ, so every quantity of one tree
+// level (all abads, all hips, all knees) is kept as a structure of arrays
+// with one SIMD lane per leg and each level costs about what one link did.
+// Results equal the link-by-link algorithm (articulated_body.hpp,
+// forwardDynamicsPerLink) to rounding (test: 1e-12 relative).
+#pragma once
+
+#include "control/dynamics/robot_model.hpp"
+
+namespace omnileap::hil {
+
+struct JointTrig;
+
+using LegLanes = Eigen::Array<double, 4, 1>;  // lane i = leg i (FR, FL, RR, RL)
+
+// The constants of one tree level (0 abad, 1 hip, 2 knee) of the four legs.
+struct LegLevelModel {
+  int axis = 0;        // joint axis index in the link frame (same for every leg)
+  double sign = 1.0;   // joint axis sign (same for every leg)
+  LegLanes r[3];       // joint location in the parent frame
+  LegLanes m, h[3];    // link mass and first moment m c (link frame)
+  LegLanes I[6];       // rotational inertia about the link origin: 00 11 22 01 02 12
+  LegLanes armature;   // reflected rotor inertia
+};
+
+class LegBatchAba {
+ public:
+  explicit LegBatchAba(const dyn::RobotModel& m);
+  // False when the model's legs do not share one topology (parents, axes,
+  // signs): then only the link-by-link algorithm applies.
+  bool usable() const { return usable_; }
+  // vdot of H vdot + c = [0_6; tau] + sum_i J_i^T f_i for the model given
+  // to the constructor (m must be that model: its trunk inertia and gravity
+  // are read from it). trig = jointTrig(s.q); foot_force_world may be null.
+  void forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const JointTrig& trig, const Vec12& tau,
+                       const Vec3 foot_force_world[4], dyn::VecV& vdot) const;
+
+ private:
+  LegLevelModel level_[3];
+  LegLanes foot_[3];  // foot point in the knee-link frame
+  bool usable_ = false;
+};
+
+}  // namespace omnileap::hil
