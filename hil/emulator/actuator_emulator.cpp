@@ -77,6 +77,13 @@ int ActuatorEmulator::commandsInSet() const {
   return n;
 }
 
+uint32_t ActuatorEmulator::incompleteBuses() const {
+  uint32_t m = 0;
+  for (int j = 0; j < kNumJoints; ++j)
+    if (required(j) && !motor_[j].in_set) m |= 1u << map_.joint(j).bus;
+  return m;
+}
+
 bool ActuatorEmulator::receiveCommandSet() {
   bool complete = true;
   for (int b = 0; b < kEmuBuses; ++b) {

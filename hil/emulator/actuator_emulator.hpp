@@ -89,6 +89,9 @@ class ActuatorEmulator {
   void step(double dt = 1e-3);
   // Motors with their command of the current set.
   int commandsInSet() const;
+  // Bit b set: motor bus b still misses a command of the current set (what
+  // a lockstep caller waits on).
+  uint32_t incompleteBuses() const;
 
   // State of one motor (joint index).
   bool motorMode(int joint) const { return motor_[joint].motor_mode; }

@@ -3,7 +3,10 @@
 // as a separate process, so the firmware binary can be run unchanged
 // against it: on SocketCAN interfaces (vcan in a VM) or on SLCAN adapters
 // emulated on pseudo-terminals (one pty per bus; the firmware opens the
-// slave side with --slcan). Paced at 1 kHz on CLOCK_MONOTONIC.
+// slave side with --slcan). Paced at 1 kHz on CLOCK_MONOTONIC, or in
+// lockstep (--lockstep): one model tick per command set the firmware sent,
+// replied at once, for machines where it cannot keep 1 kHz (a TCG VM).
+#include <poll.h>
 #include <signal.h>
 
 #include <atomic>
@@ -22,13 +25,14 @@
 #include "omnileap_config.hpp"
 #include "platform/clock.hpp"
 #include "platform/realtime.hpp"
+#include "tools/common/cli_args.hpp"
 
 using namespace omnileap;
 
 namespace {
 
-const char* kUsage = R"(usage: omnileap-robot-emu --can IF0,IF1,IF2,IF3,IF4 [--ticks N] [--quiet]
-       omnileap-robot-emu --slcan-pty [--ticks N] [--quiet]
+const char* kUsage = R"(usage: omnileap-robot-emu --can IF0,IF1,IF2,IF3,IF4 [--lockstep] [--ticks N] [--quiet]
+       omnileap-robot-emu --slcan-pty [--lockstep] [--ticks N] [--quiet]
 
 The built-in Mini Cheetah model (hil/sim) behind emulated motor boards and
 IMU (hil/emulator) on real buses, paced at 1 kHz, for running omnileap-fw
@@ -38,17 +42,17 @@ unchanged against it as a second process.
   --slcan-pty         five emulated SLCAN adapters on pseudo-terminals; prints
                       "slcan BUS PATH" for each on stdout, then "ready"; pass the
                       paths to omnileap-fw --slcan P0,P1,P2,P3,P4
-  --ticks N           stop after N ms (default: until SIGINT/SIGTERM)
+  --lockstep          no 1 kHz timer: one 1 ms model tick per command set (a command
+                      frame for each of the 12 motors, which omnileap-fw sends every
+                      tick), replies and IMU sent at once. Correct however slow this
+                      machine is; pair with omnileap-fw --tick-us when the firmware's
+                      1 kHz would outrun it (a TCG VM)
+  --ticks N           stop after N model ticks (default: until SIGINT/SIGTERM)
   --quiet             no summary at the end
   --help              this text
 At exit: a summary (model ticks, frames per bus, motors in motor mode, body
 height). Exit 0 ok, 1 a bus could not be opened, 2 bad usage.
 )";
-
-[[noreturn]] void usageError(const std::string& m) {
-  std::fprintf(stderr, "omnileap-robot-emu: %s (try --help)\n", m.c_str());
-  std::exit(2);
-}
 
 std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop.store(true); }
@@ -70,23 +74,28 @@ class SlcanModelSide final : public can::CanBus {
   char name_[64];
 };
 
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  size_t p = 0;
-  for (;;) {
-    const size_t q = s.find(',', p);
-    out.push_back(s.substr(p, q == std::string::npos ? std::string::npos : q - p));
-    if (q == std::string::npos) break;
-    p = q + 1;
+// Lockstep: sleep until a SocketCAN bus in `mask` (those still missing a
+// command of the set) is readable, at most timeout_ms (to see SIGTERM).
+// SLCAN ptys (no sockets) are pumped by the caller: a short sleep instead.
+void waitForFrames(const std::vector<std::unique_ptr<can::SocketCanBus>>& sockets, uint32_t mask, int timeout_ms) {
+  pollfd fds[hil::kEmuBuses];
+  nfds_t nfd = 0;
+  for (size_t b = 0; b < sockets.size() && b < size_t(hil::kEmuBuses); ++b)
+    if (mask & (1u << b)) fds[nfd++] = pollfd{sockets[b]->fd(), POLLIN, 0};
+  if (nfd == 0) {
+    platform::sleepUntil(platform::monotonicNs() + 200000);
+    return;
   }
-  return out;
+  timespec ts{timeout_ms / 1000, long(timeout_ms % 1000) * 1000000L};
+  ::ppoll(fds, nfd, &ts, nullptr);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  const cli::Args args("omnileap-robot-emu", argc, argv);
   std::vector<std::string> ifs;
-  bool slcan = false, quiet = false;
+  bool slcan = false, quiet = false, lockstep = false;
   long long max_ticks = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -94,26 +103,24 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return 0;
     } else if (a == "--can") {
-      if (i + 1 >= argc) usageError("--can needs a list of interfaces");
-      ifs = splitList(argv[++i]);
+      ifs = cli::splitList(args.value(i));
     } else if (a == "--slcan-pty") {
       slcan = true;
+    } else if (a == "--lockstep") {
+      lockstep = true;
     } else if (a == "--ticks") {
-      if (i + 1 >= argc) usageError("--ticks needs a value");
-      char* end = nullptr;
-      max_ticks = std::strtoll(argv[++i], &end, 10);
-      if (!*argv[i] || *end || max_ticks < 1) usageError(std::string("--ticks takes a whole number >= 1, not '") + argv[i] + "'");
+      max_ticks = args.count(a, args.value(i), 1, 1000000000LL);
     } else if (a == "--quiet") {
       quiet = true;
     } else {
-      usageError("unknown option '" + a + "'");
+      args.usageError("unknown option '" + a + "'");
     }
   }
-  if (slcan == !ifs.empty()) usageError("choose one of --can IF0,...,IF4 or --slcan-pty");
+  if (slcan == !ifs.empty()) args.usageError("choose one of --can IF0,...,IF4 or --slcan-pty");
   if (!ifs.empty() && ifs.size() != size_t(hil::kEmuBuses))
-    usageError("--can needs " + std::to_string(hil::kEmuBuses) + " interfaces (4 motor buses + the IMU bus)");
+    args.usageError("--can needs " + std::to_string(hil::kEmuBuses) + " interfaces (4 motor buses + the IMU bus)");
   for (const auto& n : ifs)
-    if (n.empty()) usageError("empty name in the interface list");
+    if (n.empty()) args.usageError("empty name in the interface list");
 
   can::CanBus* buses[hil::kEmuBuses] = {};
   std::vector<std::unique_ptr<can::SocketCanBus>> sockets;
@@ -161,11 +168,26 @@ int main(int argc, char** argv) {
   sim.resetStanding();
   const dyn::RobotState standing = sim.truth();
   hil::ActuatorEmulator emu(sim, buses);
-  int64_t next = platform::monotonicNs();
+  const int64_t t0 = platform::monotonicNs();
+  int64_t next = t0;
   long long n = 0;
   bool powered = false;
+  uint64_t waits = 0;  // lockstep: times it waited for the rest of a set
   while (!g_stop.load() && (max_ticks == 0 || n < max_ticks)) {
     for (auto& a : adapters) a->pump();  // host bytes -> frames, queued frames -> host
+    if (lockstep) {
+      // The model does not move until a whole command set is in: no hold
+      // needed before the firmware's first frames, and no pace to keep.
+      if (emu.receiveCommandSet()) {
+        emu.step(1e-3);
+        for (auto& a : adapters) a->pump();
+        ++n;
+        continue;
+      }
+      ++waits;
+      waitForFrames(sockets, emu.incompleteBuses(), adapters.empty() ? 50 : 0);
+      continue;
+    }
     // Until the firmware's first frame the robot is held as placed (as the
     // in-process --sim model is, which starts with the firmware): the
     // firmware process takes a while to start, and a standing model with its
@@ -181,6 +203,7 @@ int main(int argc, char** argv) {
     platform::sleepUntil(next);
     ++n;
   }
+  const double wall_s = double(platform::monotonicNs() - t0) * 1e-9;
   if (!quiet) {
     int in_mode = 0;
     uint32_t cmds = 0;
@@ -188,8 +211,13 @@ int main(int argc, char** argv) {
       in_mode += emu.motorMode(j) ? 1 : 0;
       cmds += emu.counters(j).commands;
     }
-    std::printf("omnileap-robot-emu: %lld ticks, %d of 12 motors in motor mode, %u command frames, body height %.3f m\n",
-                n, in_mode, cmds, sim.truth().position.z());
+    std::printf("omnileap-robot-emu: %lld ticks, %d of 12 motors in motor mode, %u command frames, body height %.3f m; "
+                "%s, wall %.1f s (model time %.0f %% of wall time)\n",
+                n, in_mode, cmds, sim.truth().position.z(),
+                lockstep ? "lockstep (one tick per command set)" : "paced at 1 kHz", wall_s,
+                wall_s > 0 ? double(n) * 1e-3 / wall_s * 100.0 : 0.0);
+    if (lockstep) std::printf("omnileap-robot-emu: lockstep waited %llu times for the rest of a command set\n",
+                              (unsigned long long)waits);
   }
   return 0;
 }

@@ -77,6 +77,7 @@ TEST(EmulatorLockstep, ElevenCommandsDoNotStepTheTwelfthCompletesTheSet) {
   for (int j = 0; j < kNumJoints - 1; ++j) b.command(j, JointCommand{});
   EXPECT_FALSE(b.emu->receiveCommandSet());
   EXPECT_EQ(b.emu->commandsInSet(), 11);
+  EXPECT_EQ(b.emu->incompleteBuses(), 1u << config::kCanMap.joint[kNumJoints - 1].bus) << "waiting on one bus";
   EXPECT_FALSE(b.emu->receiveCommandSet()) << "nothing new arrived";
   EXPECT_EQ(b.emu->ticks(), 0);
   EXPECT_TRUE(b.replies().empty()) << "no reply before the model step";
@@ -86,6 +87,7 @@ TEST(EmulatorLockstep, ElevenCommandsDoNotStepTheTwelfthCompletesTheSet) {
   b.emu->step(1e-3);
   EXPECT_EQ(b.emu->ticks(), 1);
   EXPECT_EQ(b.emu->commandsInSet(), 0) << "step() begins a new set";
+  EXPECT_EQ(b.emu->incompleteBuses(), 0xFu) << "all four motor buses";
   // 12 motor replies (one per frame) + the 3 IMU frames of the tick.
   EXPECT_EQ(b.replies().size(), size_t(kNumJoints + 3));
 }
@@ -156,6 +158,8 @@ TEST(EmulatorLockstep, MotorsOfABusOffBusAreNotWaitedFor) {
   ASSERT_TRUE(b.emu->receiveCommandSet());
   EXPECT_EQ(b.emu->commandsInSet(), expected);
   ASSERT_LT(expected, kNumJoints);
+  b.emu->step(1e-3);
+  EXPECT_EQ(b.emu->incompleteBuses(), 0xFu & ~(1u << 2)) << "bus 2 is not waited for";
 }
 
 }  // namespace

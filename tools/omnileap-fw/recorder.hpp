@@ -1,0 +1,79 @@
+// What omnileap-fw does after every firmware tick, outside every stage's
+// measurement (fw::LoopHooks::after_tick): for --timing, record each stage's
+// cost, the tick, its jitter, the probe and the controller stages by jump
+// phase; restart the hand-over after a fall of the model; step the built-in
+// model (SimRig: hil/emulator on five in-process links); keep a back-to-back
+// FIFO run under the kernel's RT throttling; and stop a --sim run once its
+// program is done. Tools may allocate: the sample vectors are reserved
+// before the run.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drivers/can/inproc_bus.hpp"
+#include "firmware/app/firmware_app.hpp"
+#include "hil/emulator/actuator_emulator.hpp"
+#include "platform/clock.hpp"
+#include "platform/rt_throttle.hpp"
+#include "timing_report.hpp"
+
+namespace omnileap::fwtool {
+
+// The built-in model on the far ends of five in-process links.
+struct SimRig {
+  can::InProcLink link[fw::kIoBuses] = {can::InProcLink("sim0"), can::InProcLink("sim1"), can::InProcLink("sim2"),
+                                        can::InProcLink("sim3"), can::InProcLink("sim4")};
+  can::CanBus* fw_side[fw::kIoBuses];
+  can::CanBus* model_side[hil::kEmuBuses];
+  hil::RobotSimulator sim;
+  std::unique_ptr<hil::ActuatorEmulator> emu;
+  SimRig() {
+    for (int b = 0; b < fw::kIoBuses; ++b) {
+      fw_side[b] = &link[b].a();
+      model_side[b] = &link[b].b();
+    }
+    sim.resetStanding();
+    emu = std::make_unique<hil::ActuatorEmulator>(sim, model_side);
+  }
+};
+
+// After every tick: record the stage costs of this tick, then step the model.
+struct Recorder {
+  fw::FirmwareApp* app = nullptr;
+  hil::ActuatorEmulator* emu = nullptr;
+  platform::Clock* clock = nullptr;
+  bool record = false;
+  std::vector<int64_t> stage[fw::kNumStages];
+  int64_t stage_max[fw::kNumStages] = {};
+  int64_t stage_max_tick[fw::kNumStages] = {};  // measured tick (0-based) of each stage's max
+  std::vector<int64_t> tick, jitter, model, probe;
+  int64_t tick_max = 0, tick_max_tick = 0, probe_max = 0, probe_max_tick = 0;
+  std::atomic<uint64_t> progress{0};
+  // The controller's three stages split by the controller phase they ran in
+  // (the phase at the end of the tick), and phase entries over the whole run.
+  static constexpr int kCtrlStages = 3;  // estimate, plan, control
+  std::vector<int64_t> by_phase[kCtrlStages][6];
+  int phase_entries[6] = {0, 0, 0, 0, 0, 0};
+  int prev_phase = -1;
+  // Normal --sim runs: stop once the program is done and the robot stood this long.
+  long long stop_after_done_ticks = -1;
+  long long done_ticks = 0;
+  int program_size = 0;
+  bool restart_on_safe = false;
+  platform::RtBreather* breather = nullptr;
+  std::atomic<bool>* stop = nullptr;  // set when a normal --sim run is done
+  std::vector<std::string> safe_log;  // causes of the safe states that led to a restart (first 20)
+  SimRig* rig = nullptr;
+
+  void reserve(size_t n);
+  // fw::LoopHooks::after_tick (ctx = this Recorder).
+  static void hook(void* p);
+  // The stage / tick / probe / model / by-phase parts of the --timing report.
+  void fillReport(TimingReport& r);
+};
+
+}  // namespace omnileap::fwtool
