@@ -70,19 +70,29 @@ assert (rc == 3) == over, (rc, over)
 PY
 
 # Bad options: non-zero with a message.
-for args in "--bogus" "--timing" "--timing abc --sim" "--sim --program 0:abc" "--sim --can vcan0" "" "--sim --paced"; do
+for args in "--bogus" "--timing" "--timing abc --sim" "--sim --program 0:abc" "--sim --can vcan0" "" "--sim --paced" \
+    "--timing 10 --tick-us 4000" "--sim --fast --tick-us 4000" "--sim --tick-us 999" "--sim --tick-us"; do
   # shellcheck disable=SC2086
   "$BIN" $args >"$tmp/o" 2>"$tmp/e" && fail "'$args' exited 0"
   [ -s "$tmp/e" ] || fail "'$args' printed no message"
 done
 "$BIN" --bogus 2>&1 | grep -q "unknown option '--bogus'" || fail "--bogus message"
 "$BIN" --sim --program "0:abc" 2>&1 | grep -q "jump 1" || fail "--program message does not name the jump"
+"$BIN" --timing 10 --tick-us 4000 2>&1 | grep -q -- "--tick-us" || fail "--timing --tick-us message does not name --tick-us"
+
+# --tick-us: a slower wall tick is announced at the start and in the summary
+# (50 ticks of 2 ms: 1 ms of robot time each, still in start-up).
+"$BIN" --sim --ticks 50 --tick-us 2000 --no-rt >"$tmp/o" 2>"$tmp/e" || { cat "$tmp/e"; fail "--sim --tick-us 2000 exited non-zero"; }
+head -1 "$tmp/o" | grep -q "^omnileap-fw: wall tick 2000 us: every tick is still 1000 us of robot time" || fail "--tick-us not announced first"
+grep -q "^omnileap-fw: 50 ticks, mode startup, .*tick 2000 us (slowed, --tick-us)" "$tmp/o" || fail "--tick-us summary"
+grep -q "safe state never" "$tmp/o" || fail "summary does not say the safe state was never entered"
 
 # The robot emulator's command line (tools/omnileap-robot-emu), when built.
 EMU=${OMNILEAP_BIN:-build/bin}/omnileap-robot-emu
 if [ -x "$EMU" ]; then
   "$EMU" --help | grep -q -- "--slcan-pty" || fail "omnileap-robot-emu --help"
-  for args in "" "--bogus" "--can vcan0" "--slcan-pty --ticks 0" "--can a,b,c,d,e --slcan-pty"; do
+  "$EMU" --help | grep -q -- "--lockstep" || fail "omnileap-robot-emu --help does not name --lockstep"
+  for args in "" "--bogus" "--can vcan0" "--slcan-pty --ticks 0" "--can a,b,c,d,e --slcan-pty" "--slcan-pty --ticks"; do
     # shellcheck disable=SC2086
     "$EMU" $args >"$tmp/o" 2>"$tmp/e"; erc=$?
     [ $erc -eq 2 ] || fail "omnileap-robot-emu '$args' exited $erc, not 2"
@@ -93,6 +103,13 @@ if [ -x "$EMU" ]; then
   [ "$(grep -c '^slcan [0-4] /dev/' "$tmp/o")" -eq 5 ] || fail "robot emulator did not list 5 ptys"
   grep -q "^ready" "$tmp/o" || fail "robot emulator did not print ready"
   grep -q "20 ticks, 0 of 12 motors in motor mode" "$tmp/o" || fail "robot emulator summary"
+  # --lockstep without a firmware: the model never ticks (no command set came); SIGTERM ends it.
+  "$EMU" --slcan-pty --lockstep >"$tmp/o" 2>"$tmp/e" &
+  epid=$!
+  sleep 0.5
+  kill -TERM $epid; wait $epid; erc=$?
+  [ $erc -eq 0 ] || { cat "$tmp/e"; fail "omnileap-robot-emu --lockstep exited $erc after SIGTERM"; }
+  grep -q "0 ticks, 0 of 12 motors in motor mode.*lockstep (one tick per command set)" "$tmp/o" || fail "lockstep summary"
 fi
 
 # A SocketCAN interface that does not exist here: a clear message naming it.
