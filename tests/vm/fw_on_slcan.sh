@@ -8,16 +8,23 @@
 # all five buses, including enter-motor-mode frames and IMU frames.
 # Not part of "make test" (~6 s of real time). From the repository root:
 #
-#   bash tests/vm/fw_on_slcan.sh [--help] [--bin DIR]
+#   bash tests/vm/fw_on_slcan.sh [--help] [--bin DIR] [--lockstep]
 #
 # --bin DIR: where omnileap-fw and omnileap-robot-emu are (default build/bin).
+# --lockstep: the emulator in lockstep (one model tick per command set) and
+#   the firmware at --tick-us 2000, as tests/vm/fw_on_vcan.sh runs them in the
+#   VM; then the frame counts are exact: per motor bus 3 commands per tick +
+#   3 enter frames sent, 3 replies per tick received; 3 IMU frames per tick
+#   but the last on bus 4 (~11 s).
 # Exit 0 = pass, 1 = fail, 2 = usage, 77 = skipped (reason on the last line).
 set -u
 bin=build/bin
+lockstep=0
 while [ $# -gt 0 ]; do
   case "$1" in
-    --help|-h) sed -n 2,15p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --help|-h) sed -n 2,20p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --bin) bin=${2:?--bin needs a directory}; shift 2 ;;
+    --lockstep) lockstep=1; shift ;;
     *) echo "fw_on_slcan.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -30,20 +37,26 @@ cleanup() { [ -n "$emu_pid" ] && kill "$emu_pid" 2>/dev/null; wait 2>/dev/null; 
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
-"$bin/omnileap-robot-emu" --slcan-pty > "$tmp/emu.out" 2> "$tmp/emu.err" &
+emu_args=; fw_args=
+[ $lockstep -eq 1 ] && { emu_args=--lockstep; fw_args="--tick-us 2000"; }
+ticks=5000
+# shellcheck disable=SC2086
+"$bin/omnileap-robot-emu" --slcan-pty $emu_args > "$tmp/emu.out" 2> "$tmp/emu.err" &
 emu_pid=$!
 for _ in $(seq 100); do grep -q '^ready' "$tmp/emu.out" && break; sleep 0.05; done
 grep -q '^ready' "$tmp/emu.out" || { cat "$tmp/emu.err"; fail "robot emulator did not come up"; }
 ptys=$(awk '/^slcan /{printf "%s%s", sep, $3; sep=","}' "$tmp/emu.out")
 echo "robot emulator on $ptys"
 
-"$bin/omnileap-fw" --slcan "$ptys" --startup-hold 5 --program "0:0.1" --ticks 5000 --log-can "$tmp/fw.log" \
+# shellcheck disable=SC2086
+"$bin/omnileap-fw" --slcan "$ptys" --startup-hold 5 --program "0:0.1" --ticks $ticks $fw_args --log-can "$tmp/fw.log" \
   > "$tmp/fw.out" 2> "$tmp/fw.err"
 rc=$?
 cat "$tmp/fw.out"
 [ $rc -eq 0 ] || { cat "$tmp/fw.err"; fail "omnileap-fw --slcan exited $rc"; }
 grep -q "jumps issued 1, started 1, landed 1" "$tmp/fw.out" || fail "not exactly one jump started and landed"
 grep -q "mode run" "$tmp/fw.out" || fail "firmware not in run mode at the end"
+grep -q "safe state never" "$tmp/fw.out" || fail "the firmware entered the safe state"
 # candump -l lines: (time) IFNAME ID#DATA DIR
 [ -s "$tmp/fw.log" ] || fail "empty CAN log"
 bad=$(grep -cvE '^\([0-9]+\.[0-9]{6}\) [A-Za-z0-9_]+ [0-9A-F]{3,8}#[0-9A-F]* [TR]$' "$tmp/fw.log")
@@ -54,5 +67,15 @@ for b in 0 1 2 3; do
   grep -q "slcan$b [0-9A-F]*#FFFFFFFFFFFFFFFC T$" "$tmp/fw.log" || fail "no enter-motor-mode frame on bus $b"
 done
 grep -q "slcan4 [0-9A-F]*#[0-9A-F]* R$" "$tmp/fw.log" || fail "no IMU frame received on bus 4"
+if [ $lockstep -eq 1 ]; then
+  for b in 0 1 2 3; do
+    got="T $(grep -c " slcan$b .* T$" "$tmp/fw.log") R $(grep -c " slcan$b .* R$" "$tmp/fw.log")"
+    [ "$got" = "T $((3 * ticks + 3)) R $((3 * ticks))" ] || fail "bus $b: $got, expected T $((3 * ticks + 3)) R $((3 * ticks))"
+  done
+  got=$(grep -c " slcan4 .* R$" "$tmp/fw.log")
+  [ "$got" -eq $((3 * (ticks - 1))) ] || fail "bus 4: $got IMU frames, expected $((3 * (ticks - 1)))"
+  kill "$emu_pid" 2>/dev/null; wait "$emu_pid" 2>/dev/null; emu_pid=
+  grep "^omnileap-robot-emu" "$tmp/emu.out"
+fi
 kill "$emu_pid" 2>/dev/null; wait "$emu_pid" 2>/dev/null; emu_pid=
 echo "fw_on_slcan: ok ($(wc -l < "$tmp/fw.log") frames logged)"
