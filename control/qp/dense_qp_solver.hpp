@@ -84,6 +84,15 @@ __attribute__((always_inline)) inline double hmax(V4 v) {
   const double a = v[0] > v[1] ? v[0] : v[1], b = v[2] > v[3] ? v[2] : v[3];
   return a > b ? a : b;
 }
+__attribute__((always_inline)) inline I4 splat64(long long a) { return I4{a, a, a, a}; }
+__attribute__((always_inline)) inline double hmin(V4 v) {
+  const double a = v[0] < v[1] ? v[0] : v[1], b = v[2] < v[3] ? v[2] : v[3];
+  return a < b ? a : b;
+}
+__attribute__((always_inline)) inline long long hmin(I4 v) {
+  const long long a = v[0] < v[1] ? v[0] : v[1], b = v[2] < v[3] ? v[2] : v[3];
+  return a < b ? a : b;
+}
 // {sum a0, sum a1, sum a2, sum a3}, each summed as (x0 + x1) + (x2 + x3).
 __attribute__((always_inline)) inline V4 hsum4(V4 a0, V4 a1, V4 a2, V4 a3) {
   const V4 t0 = __builtin_shuffle(a0, a1, I4{0, 4, 2, 6}) + __builtin_shuffle(a0, a1, I4{1, 5, 3, 7});
@@ -116,6 +125,14 @@ class DenseQpSolver {
   // Cold solve. Returns s.status. On kInfeasible / kBadInput, x = 0 and y = 0;
   // on kIterationLimit, x is the last (dual-feasible, primal-infeasible) iterate.
   QpStatus solve(const QpProblem<N, M>& p, QpSolution<N, M>& s);
+  // Warm start from a previous solution (e.g. the last tick's): the rows
+  // active in `guess` (y_i > 0: upper bound, y_i < 0: lower bound) are tried
+  // first, in row order, and each is added only if it is violated at the
+  // current iterate. The dual method may add any violated row, so the answer
+  // is the cold solve's optimum whatever the guess (a wrong or infeasible
+  // guess costs only its checks and extra steps; rows it misses are found by
+  // the usual most-violated search). `guess` may be the same object as `s`.
+  QpStatus solve(const QpProblem<N, M>& p, const QpSolution<N, M>& guess, QpSolution<N, M>& s);
 
   void setMaxIterations(int k) { max_iter_ = k < 0 ? 0 : k; }
   int maxIterations() const { return max_iter_; }
@@ -125,6 +142,12 @@ class DenseQpSolver {
   // dependent on the active ones when |J2'n| <= kDepTol |J'n|.
   static constexpr double kFeasTol = 1e-12;
   static constexpr double kDepTol = 1e-11;
+  // A warm start's guess is rejected when an inequality multiplier comes out
+  // below -kWarmTol * max |u| (smaller negatives are rounding, set to 0).
+  static constexpr double kWarmTol = 1e-10;
+  // True when the last solve(p, guess, s) kept its guess (false: it fell
+  // back to a cold start, or there was no guess).
+  bool lastWarmStartUsed() const { return warm_used_; }
   // H is rejected when a Cholesky pivot is <= kPdTol * max(diag H).
   static constexpr double kPdTol = 1e-14;
   // A violated row that is linearly dependent on the active set is skipped
@@ -147,10 +170,16 @@ class DenseQpSolver {
   // One add attempt of row i on `side`: partial steps drop rows until the row
   // is added (returns 0), the problem is infeasible (1), iterations run out (2)
   // or the row is skipped as satisfied within rounding (3).
-  int addRow(const QpProblem<N, M>& p, int i, int8_t side, VecN& x);
+  // forced (warm start): the row is added as if it were an equality (a full
+  // step of either sign, no partial steps); a dependent row returns 1.
+  int addRow(const QpProblem<N, M>& p, int i, int8_t side, VecN& x, bool forced = false);
   // Most violated inactive row (violation / |a_i|_1), or -1.
   int mostViolated(const QpProblem<N, M>& p, const VecN& x, int8_t& side);
   void finish(const QpProblem<N, M>& p, const VecN& x, QpStatus st, QpSolution<N, M>& s);
+  // Shared by both solves: input checks, factorisation, equalities, then
+  // the guessed rows (n_guess of them) and the most-violated loop.
+  QpStatus run(const QpProblem<N, M>& p, const int* guess_row, const int8_t* guess_side, int n_guess,
+               QpSolution<N, M>& s);
   void setState(int i, int8_t st) {
     row_state_[i] = st;
     wb_[i / 4][i % 4] = st == 0 ? inv_l1b_[i / 4][i % 4] : 0.0;
@@ -158,11 +187,17 @@ class DenseQpSolver {
   double l1(int i) const { return l1b_[i / 4][i % 4]; }
 
   MatN L_, J_, R_;
+  MatN J0_;  // warm start: J and x after the factorisation, to restart cold
+  VecN x0_;
   // Active set, in order of R's columns.
   int q_ = 0;
   int act_row_[N];
   int8_t act_side_[N];  // +1 lower bound, -1 upper bound, 0 equality
   double u_[N + 1];
+  // 1 / R(k, k) (the back substitution multiplies), and 1.0 for active
+  // inequalities, 0.0 for equalities and past q (the ratio test's mask).
+  double rinv_[N];
+  double act_ineq_[N];
   // Rows: state (0 free, +1 active at lb, -1 active at ub, 2 equality active,
   // 3 redundant equality, 4 skipped until x moves) and |a_i|_1.
   int8_t row_state_[kM];
@@ -175,6 +210,7 @@ class DenseQpSolver {
   static constexpr int MB = (kM + 3) / 4;
   detail::V4 l1b_[MB], inv_l1b_[MB], lbe_[MB], ube_[MB], wb_[MB];
   int iter_ = 0;
+  bool warm_used_ = false;
   int max_iter_ = 3 * (N + M);
 };
 
@@ -244,6 +280,7 @@ QpStatus DenseQpSolver<N, M>::checkInput(const QpProblem<N, M>& p) {
   });
   std::memset(row_state_, 0, sizeof row_state_);
   std::memset(u_, 0, sizeof u_);  // read (times r = 0) past q by the block update
+  std::memset(act_ineq_, 0, sizeof act_ineq_);
   n_skipped_ = 0;
   if (!detail::allLanes(finite)) return QpStatus::kBadInput;
   if (!detail::allLanes(ordered)) return QpStatus::kBadInput;
@@ -302,6 +339,12 @@ bool DenseQpSolver<N, M>::factorUnrolled(const MatN& H, const VecN& g, VecN& x, 
   V4 L[N][NB], J[N][NB];  // column k, block b (rows 4b .. 4b+3); padding rows 0
   double inv_diag[N];
   bool ok = true;
+  // Columns are first formed unnormalised, C(:, j) = sqrt(d_j) L(:, j), so
+  // that the update of later columns, L(k, j) L(:, j) = C(k, j) / d_j C(:, j),
+  // needs only 1 / d_j: the serial chain from one pivot to the next is one
+  // division and two multiply-adds; the square roots are off that chain.
+  V4 C[N][NB];
+  double rd[N];
   detail::staticFor<0, N>([&](auto jc) __attribute__((always_inline)) {
     constexpr int j = decltype(jc)::value;
     constexpr int b0 = j / 4;
@@ -312,22 +355,31 @@ bool DenseQpSolver<N, M>::factorUnrolled(const MatN& H, const VecN& g, VecN& x, 
     });
     detail::staticFor<0, j>([&](auto kc) __attribute__((always_inline)) {
       constexpr int k = decltype(kc)::value;
-      const double ljk = L[k][j / 4][j % 4];
+      const double ljk = C[k][j / 4][j % 4] * rd[k];
       detail::staticFor<b0, NB>([&](auto bc) __attribute__((always_inline)) {
         constexpr int b = decltype(bc)::value;
-        c[b] -= ljk * L[k][b];
+        c[b] -= ljk * C[k][b];
       });
     });
     const double d = c[b0][j % 4];
     ok = ok && d > tol;
-    const double inv = d > tol ? 1.0 / std::sqrt(d) : 0.0;
-    inv_diag[j] = inv;
+    const double dd = d > tol ? d : 1.0;
+    rd[j] = 1.0 / dd;
     detail::staticFor<b0, NB>([&](auto bc) __attribute__((always_inline)) {
       constexpr int b = decltype(bc)::value;
-      L[j][b] = c[b] * inv;
+      C[j][b] = c[b];
     });
   });
   if (!ok) return false;
+  detail::staticFor<0, N>([&](auto jc) __attribute__((always_inline)) {
+    constexpr int j = decltype(jc)::value;
+    const double s = std::sqrt(rd[j]);  // 1 / sqrt(d_j)
+    inv_diag[j] = s;
+    detail::staticFor<j / 4, NB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      L[j][b] = C[j][b] * s;
+    });
+  });
   // J = L^-T column by column (row i of L^-1), y = L^-1 g, x = -J y.
   double y[N];
   V4 xb[NB] = {};
@@ -381,7 +433,7 @@ void DenseQpSolver<N, M>::addActive(int row, int8_t side, VecN& d, double d2sq, 
   constexpr int NB = (N + 3) / 4;
   const double nrm = std::sqrt(d2sq);
   const double alpha = d(q_) >= 0.0 ? nrm : -nrm;
-  const double beta = 1.0 / (nrm * (nrm + std::fabs(d(q_))));
+  const double beta = 1.0 / (d2sq + nrm * std::fabs(d(q_)));  // 1 / (nrm (nrm + |d_q|))
   V4 w[NB];
   {
     const V4 a = detail::splat(alpha);
@@ -420,8 +472,10 @@ void DenseQpSolver<N, M>::addActive(int row, int8_t side, VecN& d, double d2sq, 
       detail::storeBlock<N, b>(db + dq, rq);
     });
   }
+  rinv_[q_] = -1.0 / alpha;
   act_row_[q_] = row;
   act_side_[q_] = side;
+  act_ineq_[q_] = side != 0 ? 1.0 : 0.0;
   ++q_;
 }
 
@@ -431,6 +485,7 @@ void DenseQpSolver<N, M>::dropActive(int l) {
   for (int k = l; k < q_ - 1; ++k) {
     act_row_[k] = act_row_[k + 1];
     act_side_[k] = act_side_[k + 1];
+    act_ineq_[k] = act_ineq_[k + 1];
     u_[k] = u_[k + 1];
     R_.col(k) = R_.col(k + 1);  // whole column: keeps the zeros below row k + 1
   }
@@ -452,11 +507,13 @@ void DenseQpSolver<N, M>::dropActive(int l) {
     J_.col(k) = c * j0 + sn * J_.col(k + 1);
     J_.col(k + 1) = c * J_.col(k + 1) - sn * j0;
   }
+  for (int k = l; k < q_ - 1; ++k) rinv_[k] = 1.0 / R_(k, k);
+  act_ineq_[q_ - 1] = 0.0;
   --q_;
 }
 
 template <int N, int M>
-int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, VecN& x) {
+int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, VecN& x, bool forced) {
   // Normal n = sgn a_i, constraint n'x >= sgn b.
   const double sgn = side < 0 ? -1.0 : 1.0;
   const double bnd = side < 0 ? p.ub(i) : p.lb(i);
@@ -527,8 +584,19 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
       });
       d1sq = (s1[0] + s1[1]) + (s1[2] + s1[3]);
       d2sq = (s2[0] + s2[1]) + (s2[2] + s2[3]);
-      V4 zb[NB] = {};
-      for (int j = q_; j < N; ++j) {
+      // Two partial sums (alternate columns): half the serial chain.
+      V4 zb[NB] = {}, zb2[NB] = {};
+      int j = q_;
+      for (; j + 1 < N; j += 2) {
+        const V4 dj = detail::splat(d(j)), dj1 = detail::splat(d(j + 1));
+        const double* col = J_.data() + N * j;
+        detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+          constexpr int kb = decltype(bc)::value;
+          zb[kb] += dj * detail::loadBlock<N, kb>(col);
+          zb2[kb] += dj1 * detail::loadBlock<N, kb>(col + N);
+        });
+      }
+      if (j < N) {
         const V4 dj = detail::splat(d(j));
         const double* col = J_.data() + N * j;
         detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
@@ -537,10 +605,12 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
         });
       }
       detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
-        detail::storeBlock<N, decltype(bc)::value>(zb[decltype(bc)::value], z.data());
+        constexpr int kb = decltype(bc)::value;
+        detail::storeBlock<N, kb>(zb[kb] + zb2[kb], z.data());
       });
     }
     const bool dependent = d2sq <= kDepTol * kDepTol * (d1sq + d2sq);
+    if (forced && dependent) return 1;
     if (dependent && first && !equality) {
       // Dependent on the active rows and violated only by rounding (a
       // degenerate vertex): skip the row until x moves instead of trading
@@ -567,7 +637,7 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
         rb[kb] = (V4)((detail::I4)detail::loadBlock<N, kb>(d.data()) & (detail::laneIndex<kb>() < qq));
       });
       for (int k = q_ - 1; k >= 0; --k) {
-        const double rk = rb[k / 4][k % 4] / R_(k, k);
+        const double rk = rb[k / 4][k % 4] * rinv_[k];
         const V4 rv = detail::splat(rk);
         const double* col = R_.data() + N * k;
         detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
@@ -584,7 +654,7 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
     // Partial step: largest step keeping active inequality multipliers >= 0.
     double t1 = kInf;
     int l = -1;
-    for (int k = 0; k < q_; ++k) {
+    for (int k = 0; k < (forced ? 0 : q_); ++k) {
       if (act_side_[k] != 0 && r[k] > 0.0) {
         const double t = u_[k] / r[k];
         if (t < t1) { t1 = t; l = k; }
@@ -625,22 +695,30 @@ int DenseQpSolver<N, M>::mostViolated(const QpProblem<N, M>& p, const VecN& x, i
     // violation beyond the tolerance kFeasTol (|a|_1 |x|_inf + |b|), divided
     // by |a|_1 so that scaled copies of a row rank alike; 0 when satisfied or
     // not free. pos(v) = v + |v| is twice the positive part.
-    V4 ax[MB] = {};  // local: stays in registers
-    auto column = [&](int j) __attribute__((always_inline)) {
+    // Two partial sums (even / odd columns) halve the serial multiply-add
+    // chain of each block.
+    V4 ax[MB] = {}, ax2[MB] = {};  // local: stay in registers
+    auto column = [&](int j, V4* acc) __attribute__((always_inline)) {
       const V4 xj = detail::splat(x(j));
       const double* col = p.A.data() + M * j;
       detail::staticFor<0, MB>([&](auto bc) __attribute__((always_inline)) {
         constexpr int b = decltype(bc)::value;
-        ax[b] += xj * detail::loadBlock<M, b>(col);
+        acc[b] += xj * detail::loadBlock<M, b>(col);
       });
     };
     if constexpr (N <= kUnrollMax) {
-      detail::staticFor<0, N>([&](auto jc) __attribute__((always_inline)) { column(decltype(jc)::value); });
+      detail::staticFor<0, N>([&](auto jc) __attribute__((always_inline)) {
+        constexpr int j = decltype(jc)::value;
+        column(j, j % 2 == 0 ? ax : ax2);
+      });
     } else {
-      for (int j = 0; j < N; ++j) column(j);
+      for (int j = 0; j < N; ++j) column(j, j % 2 == 0 ? ax : ax2);
     }
+    detail::staticFor<0, MB>([&](auto bc) __attribute__((always_inline)) {
+      ax[decltype(bc)::value] += ax2[decltype(bc)::value];
+    });
     const double tx = kFeasTol * detail::maxAbsBlocks<N>(x.data());
-    double score[4 * MB];
+    V4 score[MB];
     V4 vmax = {};
     detail::staticFor<0, MB>([&](auto bc) __attribute__((always_inline)) {
       constexpr int b = decltype(bc)::value;
@@ -648,14 +726,21 @@ int DenseQpSolver<N, M>::mostViolated(const QpProblem<N, M>& p, const VecN& x, i
       const V4 lo = lbe_[b] - ax[b] - t;
       const V4 hi = ax[b] - ube_[b] - t;
       const V4 sc = ((lo + detail::absV(lo)) + (hi + detail::absV(hi))) * wb_[b];
-      std::memcpy(score + 4 * b, &sc, sizeof sc);
+      score[b] = sc;
       vmax = sc > vmax ? sc : vmax;
     });
     const double best_v = detail::hmax(vmax);
     if (!(best_v > 0.0)) return -1;
-    // The first row with the largest score (padding rows score 0).
-    int best = 0;
-    while (score[best] != best_v) ++best;
+    // The first row with the largest score (padding rows score 0), without
+    // a data-dependent loop: the least index among the lanes equal to best_v.
+    detail::I4 imin = detail::splat64(4 * MB);
+    const V4 bv = detail::splat(best_v);
+    detail::staticFor<0, MB>([&](auto bc) __attribute__((always_inline)) {
+      constexpr int b = decltype(bc)::value;
+      const detail::I4 cand = score[b] == bv ? detail::laneIndex<b>() : detail::splat64(4 * MB);
+      imin = cand < imin ? cand : imin;
+    });
+    const int best = int(detail::hmin(imin));
     side = ax[best / 4][best % 4] < p.lb(best) ? int8_t(1) : int8_t(-1);
     return best;
   }
@@ -687,9 +772,11 @@ void DenseQpSolver<N, M>::finish(const QpProblem<N, M>& p, const VecN& x, QpStat
 }
 
 template <int N, int M>
-QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& s) {
+QpStatus DenseQpSolver<N, M>::run(const QpProblem<N, M>& p, const int* guess_row, const int8_t* guess_side,
+                                  int n_guess, QpSolution<N, M>& s) {
   iter_ = 0;
   q_ = 0;
+  warm_used_ = false;
   VecN x = VecN::Zero();
   QpStatus st = checkInput(p);
   if (st == QpStatus::kOptimal && !factor(p.H, p.g, x)) st = QpStatus::kBadInput;
@@ -706,6 +793,53 @@ QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& 
       return s.status;
     }
   }
+  // After each successful addition, rows skipped as degenerate (state 4)
+  // become candidates again.
+  auto clearSkipped = [&]() {
+    if (n_skipped_ > 0) {
+      for (int i = 0; i < M; ++i)
+        if (row_state_[i] == 4) setState(i, 0);
+      n_skipped_ = 0;
+    }
+  };
+  if (n_guess > 0) {
+    // Warm start: the guessed rows are added as equalities (full steps of
+    // either sign), which leaves x the optimum with all of them active.
+    // If every inequality multiplier is then >= 0 the iterate is dual
+    // feasible and the usual loop continues from it (the answer is the
+    // optimum, as from a cold start). Otherwise (or on a dependent row) the
+    // guess is wrong: back to the state after the equalities, a cold start.
+    const bool snap = q_ == 0;  // cheap restore: J and x only
+    if (snap) { J0_ = J_; x0_ = x; }
+    bool ok = true;
+    int k = 0;
+    for (; k < n_guess && ok; ++k) {
+      const int i = guess_row[k];
+      const int8_t side = guess_side[k];
+      if (row_state_[i] != 0) continue;  // an equality, or listed twice
+      if (side > 0 ? !(p.lb(i) > -kInf) : !(p.ub(i) < kInf)) { ok = false; break; }
+      ok = addRow(p, i, side, x, true) == 0;
+    }
+    if (ok) {
+      double umax = 0;
+      for (int a = 0; a < q_; ++a) umax = std::fabs(u_[a]) > umax ? std::fabs(u_[a]) : umax;
+      const double tol = kWarmTol * umax;
+      for (int a = 0; a < q_ && ok; ++a) ok = act_side_[a] == 0 || u_[a] >= -tol;
+      if (ok)
+        for (int a = 0; a < q_; ++a) u_[a] = act_side_[a] != 0 && u_[a] < 0.0 ? 0.0 : u_[a];
+    }
+    warm_used_ = ok;
+    if (!ok) {
+      if (!snap) return run(p, nullptr, nullptr, 0, s);
+      for (int a = 0; a < q_; ++a) setState(act_row_[a], 0);
+      q_ = 0;
+      J_ = J0_;
+      x = x0_;
+      std::memset(u_, 0, sizeof u_);
+      std::memset(act_ineq_, 0, sizeof act_ineq_);
+      clearSkipped();
+    }
+  }
   for (;;) {
     int8_t side = 0;
     const int best = mostViolated(p, x, side);
@@ -713,11 +847,7 @@ QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& 
     const int rc = addRow(p, best, side, x);
     if (rc == 3) continue;
     if (rc == 0) {
-      if (n_skipped_ > 0) {
-        for (int i = 0; i < M; ++i)
-          if (row_state_[i] == 4) setState(i, 0);
-        n_skipped_ = 0;
-      }
+      clearSkipped();
     } else {
       finish(p, x, rc == 1 ? QpStatus::kInfeasible : QpStatus::kIterationLimit, s);
       return s.status;
@@ -725,6 +855,26 @@ QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& 
   }
   finish(p, x, QpStatus::kOptimal, s);
   return s.status;
+}
+
+template <int N, int M>
+QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, QpSolution<N, M>& s) {
+  return run(p, nullptr, nullptr, 0, s);
+}
+
+template <int N, int M>
+QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, const QpSolution<N, M>& guess,
+                                    QpSolution<N, M>& s) {
+  // Copied first: guess may alias s. Non-finite or zero multipliers are no guess.
+  int row[kM];
+  int8_t side[kM];
+  int n = 0;
+  for (int i = 0; i < M; ++i) {
+    const double y = guess.y(i);
+    if (y > 0.0) { row[n] = i; side[n++] = -1; }
+    else if (y < 0.0) { row[n] = i; side[n++] = 1; }
+  }
+  return run(p, row, side, n, s);
 }
 
 }  // namespace omnileap::qp

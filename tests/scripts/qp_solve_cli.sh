@@ -76,5 +76,25 @@ rc=$?
 out=$(echo "3 3  1 0 0 0 1 0 0 0 1  -1 -1 -1  1 0 0 0 1 0 0 0 1  -inf -inf -inf  0 0 0" | "$bin" --max-iter 1)
 [ "${out%% *}" = iteration_limit ] || { echo "FAIL: --max-iter 1 gave '$out'"; fail=1; }
 
+# --warm on a smooth trajectory (each problem warm-started from the previous
+# answer) prints the answers of the cold solves: statuses equal, numbers
+# within 1e-9 (relative to 1 + |value|).
+gen=""
+for g in ../shared/qpbench/gen_vmc_qp.py /work/shared/qpbench/gen_vmc_qp.py; do [ -f "$g" ] && { gen=$g; break; }; done
+if [ -n "$gen" ] && python3 "$gen" --mode traj --count 300 --seed 5 --out "$tmp/traj.txt" >/dev/null 2>&1; then
+  "$bin" "$tmp/traj.txt" >"$tmp/cold.out" && "$bin" --warm "$tmp/traj.txt" >"$tmp/warm.out" ||
+    { echo "FAIL: qp-solve on the trajectory file"; fail=1; }
+  [ "$(wc -l <"$tmp/warm.out")" -eq 300 ] || { echo "FAIL: --warm gave $(wc -l <"$tmp/warm.out") lines, want 300"; fail=1; }
+  paste -d '|' "$tmp/cold.out" "$tmp/warm.out" | awk -F'|' '{
+      nc = split($1, c, " "); nw = split($2, w, " ");
+      if (nc != nw || c[1] != w[1] || c[1] != "optimal") { print "line " NR ": " c[1] " vs " w[1]; bad = 1; next }
+      for (i = 2; i <= nc; i++) { d = c[i] - w[i]; if (d < 0) d = -d; a = c[i] < 0 ? -c[i] : c[i];
+        if (d > 1e-9 * (1 + a)) { print "line " NR " field " i ": " c[i] " vs " w[i]; bad = 1 } }
+    } END { exit bad }' || { echo "FAIL: --warm answers differ from the cold ones"; fail=1; }
+else
+  echo "note: gen_vmc_qp.py not found, --warm trajectory check not run"
+fi
+"$bin" --warm --max-iter 5 </dev/null || { echo "FAIL: --warm with empty input"; fail=1; }
+
 [ $fail -eq 0 ] && echo "qp_solve_cli: all checks passed"
 exit $fail

@@ -14,7 +14,7 @@ using namespace omnileap::qp;
 namespace {
 
 const char* kUsage =
-    "usage: qp-solve [--max-iter K] [FILE ...]\n"
+    "usage: qp-solve [--max-iter K] [--warm] [FILE ...]\n"
     "Solves  min 1/2 x'Hx + g'x  s.t.  lb <= A x <= ub  for every problem line of the\n"
     "FILEs (or of standard input when none is given, or for the FILE '-').\n"
     "A problem line is, whitespace separated:\n"
@@ -29,9 +29,13 @@ const char* kUsage =
     "with decoupled dummy variables and free rows, which change nothing).\n"
     "  --max-iter K   active-set changes allowed per problem (default 3*(n+m) of the\n"
     "                 capacity used)\n"
+    "  --warm         warm-start each problem from the previous answer of the same\n"
+    "                 capacity (for consecutive, similar problems, e.g. control ticks);\n"
+    "                 the answers are those of cold solves\n"
     "Exit status: 0 all lines parsed, 1 some line was malformed, 2 usage or file error.\n";
 
 int g_max_iter = -1;
+bool g_warm = false;
 
 template <int N, int M>
 void solveFixed(const qptext::DenseQp& q) {
@@ -40,7 +44,8 @@ void solveFixed(const qptext::DenseQp& q) {
   static QpSolution<N, M> s;
   if (g_max_iter >= 0) solver.setMaxIterations(g_max_iter);
   qptext::toFixed(q, p);
-  solver.solve(p, s);
+  if (g_warm) solver.solve(p, s, s);  // s still holds the previous answer: the guess
+  else solver.solve(p, s);
   std::printf("%s %.17g", toString(s.status), s.objective);
   for (int i = 0; i < q.n; ++i) std::printf(" %.17g", s.x(i));
   std::printf("\n");
@@ -90,6 +95,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") { std::fputs(kUsage, stdout); return 0; }
+    if (a == "--warm") { g_warm = true; continue; }
     if (a == "--max-iter") {
       char* end = nullptr;
       const long k = i + 1 < argc ? std::strtol(argv[i + 1], &end, 10) : -1;
@@ -103,6 +109,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--max-iter") { ++i; continue; }
+    if (a == "--warm") continue;
     ++files;
     if (a == "-") { ok = processStream(std::cin, "<stdin>") && ok; continue; }
     std::ifstream f(a);

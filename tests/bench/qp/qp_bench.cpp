@@ -4,7 +4,14 @@
 //                  file's dense row-major arrays into QpProblem<12, 20>
 //   qp_convert     the copy alone (callgrind figure only)
 //   qp_solve_traj  (build/bench/vmc_traj.txt) the same cold solve on the
-//                  smooth trajectory file (no warm start yet)
+//                  smooth trajectory file
+//   qp_solve_warm  the trajectory file in order, each solve warm-started from
+//                  the previous instance's answer (solve(p, guess, s)),
+//                  conversion included as in qp_solve
+//   qp_solve_l1    qp_solve with the instance's data already in L1 cache
+//                  (read, untimed, just before): splits qp_solve's time into
+//                  the solve and the instance streaming in from memory
+//                  (timing only; its instruction count is qp_solve's)
 // and the largest force difference to the slow long-double reference solver.
 // QP_BENCH_IID / QP_BENCH_TRAJ override the file paths.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -91,11 +98,17 @@ int main(int argc, char** argv) {
     convert(iid[i % iid.size()].data(), p);
     bench::doNotOptimize(p);
   });
+  QpSolution<kN, kM> sw;  // the warm solves' previous answer (y = 0: no guess at first)
   if (!traj.empty()) {
     run.instrStage("qp_solve_traj", [&](size_t i) {
       convert(traj[i % traj.size()].data(), p);
       solver.solve(p, s);
       bench::doNotOptimize(s.x);
+    });
+    run.instrStage("qp_solve_warm", [&](size_t i) {
+      convert(traj[i % traj.size()].data(), p);
+      solver.solve(p, sw, sw);
+      bench::doNotOptimize(sw.x);
     });
   }
   if (run.handleInstrModes()) return 0;
@@ -133,6 +146,27 @@ int main(int argc, char** argv) {
     });
     if (pass == 1) run.record("qp_solve", st);
   }
+  {
+    // The same solves with the instance read just before (untimed), so that
+    // the conversion reads it from L1: the difference to qp_solve is the
+    // time the instance's 3.5 KB take to stream in from memory.
+    static const double overhead = bench::clockOverheadNs();
+    std::vector<double> d;
+    d.reserve(n);
+    for (size_t i = 0; i < n; ++i) {
+      const std::vector<double>& inst = iid[i % iid.size()];
+      double sum = 0;
+      for (double v : inst) sum += v;
+      bench::doNotOptimize(sum);
+      const int64_t a = bench::nowNs();
+      convert(inst.data(), p);
+      solver.solve(p, s);
+      bench::doNotOptimize(s.x);
+      const int64_t b = bench::nowNs();
+      d.push_back(std::max(0.0, double(b - a) - overhead));
+    }
+    run.record("qp_solve_l1", bench::summarize(d));
+  }
   if (!traj.empty()) {
     std::printf("  (%zu trajectory instances from %s)\n", traj.size(), traj_path);
     const auto st = bench::timeEach(run.count(traj.size()), [&](size_t i) {
@@ -141,6 +175,34 @@ int main(int argc, char** argv) {
       bench::doNotOptimize(s.x);
     });
     run.record("qp_solve_traj", st);
+    // Warm start along the trajectory: same optimum as cold (checked here on
+    // every instance), how often the guess is kept, iterations.
+    double max_dxw = 0, it_cold = 0, it_warm = 0;
+    size_t kept = 0, warm_not_optimal = 0;
+    QpSolution<kN, kM> sc;
+    sw = QpSolution<kN, kM>();
+    for (size_t i = 0; i < traj.size(); ++i) {
+      convert(traj[i].data(), p);
+      solver.solve(p, sc);
+      if (solver.solve(p, sw, sw) != QpStatus::kOptimal) ++warm_not_optimal;
+      kept += solver.lastWarmStartUsed();
+      it_cold += sc.iterations;
+      it_warm += sw.iterations;
+      max_dxw = std::max(max_dxw, (sw.x - sc.x).cwiseAbs().maxCoeff());
+    }
+    const double nt = double(traj.size());
+    run.recordValue("qp_warm_max_force_diff_to_cold_N", max_dxw);
+    run.recordValue("qp_warm_guess_kept_fraction", double(kept) / nt);
+    run.recordValue("qp_traj_mean_iterations_cold", it_cold / nt);
+    run.recordValue("qp_traj_mean_iterations_warm", it_warm / nt);
+    not_optimal += warm_not_optimal;
+    sw = QpSolution<kN, kM>();
+    const auto stw = bench::timeEach(run.count(traj.size()), [&](size_t i) {
+      convert(traj[i % traj.size()].data(), p);
+      solver.solve(p, sw, sw);
+      bench::doNotOptimize(sw.x);
+    });
+    run.record("qp_solve_warm", stw);
   }
   return not_optimal ? 1 : 0;
 }

@@ -18,21 +18,22 @@ struct VmcQp {
   double c = 0;
 };
 
-inline VmcQp makeVmcQp(std::mt19937_64& rng) {
+// Nominal foot positions relative to the CoM (FR, FL, RR, RL).
+constexpr double kVmcNominalFoot[4][3] = {
+    {0.19, -0.11, -0.28}, {0.19, 0.11, -0.28}, {-0.19, -0.11, -0.28}, {-0.19, 0.11, -0.28}};
+
+// The QP for given foot positions r (relative to the CoM), a_ref and wdot_ref.
+inline VmcQp makeVmcQpFrom(const Eigen::Vector3d r_feet[4], const Eigen::Vector3d& a, const Eigen::Vector3d& wd) {
   constexpr double inf = std::numeric_limits<double>::infinity();
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
   const double mass = 9.0, mu = 0.5;
-  const double nom[4][3] = {{0.19, -0.11, -0.28}, {0.19, 0.11, -0.28}, {-0.19, -0.11, -0.28}, {-0.19, 0.11, -0.28}};
   Eigen::Matrix<double, 6, 12> Mm = Eigen::Matrix<double, 6, 12>::Zero();
   for (int f = 0; f < 4; ++f) {
-    Eigen::Vector3d r(nom[f][0] + 0.03 * U(rng), nom[f][1] + 0.03 * U(rng), nom[f][2] + 0.03 * U(rng));
+    const Eigen::Vector3d& r = r_feet[f];
     Eigen::Matrix3d S;
     S << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
     Mm.block<3, 3>(0, 3 * f).setIdentity();
     Mm.block<3, 3>(3, 3 * f) = S;
   }
-  const Eigen::Vector3d a(20 * U(rng), 20 * U(rng), 25 + 15 * U(rng));
-  const Eigen::Vector3d wd(20 * U(rng), 20 * U(rng), 20 * U(rng));
   Eigen::Matrix<double, 6, 1> Nv;
   Nv << mass * a.x(), mass * a.y(), mass * (a.z() + 9.81), 0.07 * wd.x(), 0.26 * wd.y(), 0.242 * wd.z();
   Eigen::Matrix<double, 6, 1> q;
@@ -55,6 +56,23 @@ inline VmcQp makeVmcQp(std::mt19937_64& rng) {
     v.p.A(r0 + 4, z) = 1; v.p.lb(r0 + 4) = 5; v.p.ub(r0 + 4) = 250;
   }
   return v;
+}
+
+// A random instance: feet within 3 cm of nominal, a_ref in [-20, 20]^2 x [10, 40],
+// wdot_ref in [-20, 20]^3 (the qpbench generator's ranges).
+inline VmcQp makeVmcQp(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  // The same expressions as before the split (argument evaluation order
+  // included), so the random instances are unchanged.
+  Eigen::Vector3d r[4];
+  const auto& nom = kVmcNominalFoot;
+  for (int f = 0; f < 4; ++f) {
+    Eigen::Vector3d rf(nom[f][0] + 0.03 * U(rng), nom[f][1] + 0.03 * U(rng), nom[f][2] + 0.03 * U(rng));
+    r[f] = rf;
+  }
+  const Eigen::Vector3d a(20 * U(rng), 20 * U(rng), 25 + 15 * U(rng));
+  const Eigen::Vector3d wd(20 * U(rng), 20 * U(rng), 20 * U(rng));
+  return makeVmcQpFrom(r, a, wd);
 }
 
 // A feasible point of every VMC instance (each foot: fx = fy = 0, fz = 5).
