@@ -14,6 +14,8 @@
 
 #include <cmath>
 
+#include "control/dynamics/joint_sincos.hpp"
+
 namespace omnileap::dyn {
 
 namespace {
@@ -26,9 +28,9 @@ struct AxisRotation {
   int a = 0, j = 1, k = 2;
   double c = 1.0, s = 0.0;  // cos th, sin th
 
-  void set(const LinkModel& l, double q) {
+  void set(const LinkModel& l, double cos_q, double sin_q) {
     a = l.axis_index, j = (a + 1) % 3, k = (a + 2) % 3;
-    c = std::cos(q), s = -l.axis_sign * std::sin(q);
+    c = cos_q, s = -l.axis_sign * sin_q;
   }
   Vec3 toChild(const Vec3& x) const {  // E x
     Vec3 y;
@@ -179,7 +181,9 @@ void crba(const RobotModel& m, const AxisRotation E[kNumLinks], MatV& H) {
 }
 
 void jointRotations(const RobotModel& m, const RobotState& s, AxisRotation E[kNumLinks]) {
-  for (int k = 0; k < kNumLinks; ++k) E[k].set(m.link(k), s.q[k]);
+  double sn[kNumLinks], cs[kNumLinks];
+  sinCosLanes<kNumLinks>(s.q.data(), sn, cs);  // four joints at a time (joint_sincos.hpp)
+  for (int k = 0; k < kNumLinks; ++k) E[k].set(m.link(k), cs[k], sn[k]);
 }
 
 }  // namespace

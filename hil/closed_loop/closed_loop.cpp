@@ -40,9 +40,9 @@ void ClosedLoop::step() {
   rec_.p_est = e.p;
   rec_.v_est = e.v;
   rec_.rpy = rollPitchYaw(R);
-  // One kinematics pass for the four feet (footPositionWorld per foot was
-  // four whole-tree passes, ~1/8 of a closed-loop tick).
-  sim_.model().footPositionsWorld(s, rec_.foot_world);
+  // The simulator's closed-form feet on the joint cos/sin it keeps for its
+  // next step (the tree kinematics here were ~7 % of a closed-loop tick).
+  sim_.footPositionsWorld(rec_.foot_world);
   for (int i = 0; i < kNumLegs; ++i) rec_.grf[i] = sim_.contacts().foot_force_world[i];
   rec_.q = s.q;
   rec_.qd = s.qd;

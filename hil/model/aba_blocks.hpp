@@ -47,7 +47,9 @@ struct ArtInertia {
 
 // x = A^{-1} b for the symmetric positive definite 6x6 articulated inertia
 // of the trunk, by a plain Cholesky factorisation (Eigen's LLT trips
-// -Wmaybe-uninitialized inside its AVX-512 reductions).
+// -Wmaybe-uninitialized inside its AVX-512 reductions). Fully unrolled (the
+// loops' bounds are constants once the outer loop is unrolled): as loops it
+// was ~1k instructions, 1/7 of the four-leg ABA.
 inline Vec6 solveSpd6(const ArtInertia& I, const Vec6& b) {
   double A[6][6];
   for (int r = 0; r < 3; ++r)
@@ -57,30 +59,38 @@ inline Vec6 solveSpd6(const ArtInertia& I, const Vec6& b) {
       A[r + 3][c] = I.B[c][r];
       A[r + 3][c + 3] = I.D.at(r, c);
     }
-  double L[6][6] = {};
+  double L[6][6], inv[6];
+#pragma GCC unroll 6
   for (int j = 0; j < 6; ++j) {
     double d = A[j][j];
+#pragma GCC unroll 6
     for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
-    L[j][j] = std::sqrt(d);
-    const double inv = 1.0 / L[j][j];
+    inv[j] = 1.0 / std::sqrt(d);
+#pragma GCC unroll 6
     for (int i = j + 1; i < 6; ++i) {
       double x = A[i][j];
+#pragma GCC unroll 6
       for (int k = 0; k < j; ++k) x -= L[i][k] * L[j][k];
-      L[i][j] = x * inv;
+      L[i][j] = x * inv[j];
     }
   }
-  Vec6 y;
+  double y[6];
+#pragma GCC unroll 6
   for (int i = 0; i < 6; ++i) {
     double x = b[i];
+#pragma GCC unroll 6
     for (int k = 0; k < i; ++k) x -= L[i][k] * y[k];
-    y[i] = x / L[i][i];
+    y[i] = x * inv[i];
   }
+  Vec6 out;
+#pragma GCC unroll 6
   for (int i = 5; i >= 0; --i) {
     double x = y[i];
-    for (int k = i + 1; k < 6; ++k) x -= L[k][i] * y[k];
-    y[i] = x / L[i][i];
+#pragma GCC unroll 6
+    for (int k = i + 1; k < 6; ++k) x -= L[k][i] * out[k];
+    out[i] = x * inv[i];
   }
-  return y;
+  return out;
 }
 
 // v x* (I v) for a rigid inertia: the velocity-product bias force.

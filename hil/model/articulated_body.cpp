@@ -19,6 +19,7 @@
 
 #include <cmath>
 
+#include "control/dynamics/joint_sincos.hpp"
 #include "hil/model/aba_blocks.hpp"
 #include "hil/model/articulated_body_legs.hpp"
 
@@ -220,10 +221,7 @@ double forwardAcceleration(const dyn::LinkModel& l, const Motion& ap, const Link
 
 JointTrig jointTrig(const Vec12& q) {
   JointTrig t;
-  for (int k = 0; k < kNumLinks; ++k) {
-    t.c[k] = std::cos(q[k]);
-    t.s[k] = std::sin(q[k]);
-  }
+  dyn::sinCosLanes<kNumLinks>(q.data(), t.s, t.c);  // four joints at a time, ~1 ulp
   return t;
 }
 

@@ -106,6 +106,7 @@ RobotSimulator::RobotSimulator(const SimConfig& cfg) : cfg_(cfg), imu_model_(cfg
 void RobotSimulator::reset(const dyn::RobotState& s) {
   state_ = s;
   state_.orientation.normalize();
+  trig_ = jointTrig(state_.q);
   time_ = 0.0;
   diverged_ = !(state_.q.allFinite() && state_.qd.allFinite() && state_.position.allFinite() &&
                 state_.v_body.allFinite() && state_.omega_body.allFinite() && state_.orientation.coeffs().allFinite());
@@ -219,7 +220,7 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
     report_.foot_in_contact[leg] = false;
     report_.foot_sliding[leg] = false;
   }
-  const JointTrig trig = jointTrig(state_.q);
+  const JointTrig& trig = trig_;
   if (cfg_.contacts_enabled) {
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const Vec3 qd3 = state_.qd.segment<3>(3 * leg);
@@ -300,6 +301,17 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
   // Classical acceleration of the body origin (the IMU) in the world frame.
   accel_world_ = R * (vdot.segment<3>(3) + w.cross(state_.v_body));
   integrate(state_, vdot, h);
+  trig_ = jointTrig(state_.q);  // for the next physics step and footPositionsWorld()
+}
+
+void RobotSimulator::footPositionsWorld(Vec3 p[kNumLegs]) const {
+  const Mat3 R = state_.orientation.toRotationMatrix();
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    Vec3 p_leg;
+    Mat3 J;
+    footPositionAndJacobian(legs_[leg], trig_, leg, p_leg, J);
+    p[leg] = state_.position + R * (legs_[leg].abad_location + p_leg);
+  }
 }
 
 SensorData RobotSimulator::sensors() const {

@@ -16,6 +16,7 @@
 #include "control/common/robot_io.hpp"
 #include "control/dynamics/robot_model.hpp"
 #include "control/kinematics/leg_kinematics.hpp"
+#include "hil/model/articulated_body.hpp"
 #include "hil/model/articulated_body_legs.hpp"
 #include "hil/sim/actuator_model.hpp"
 #include "hil/sim/contact_model.hpp"
@@ -82,6 +83,11 @@ class RobotSimulator {
   double time() const { return time_; }
   const SimConfig& config() const { return cfg_; }
   const dyn::RobotModel& model() const { return model_; }
+  // World positions of the four feet at the current state (truth, for
+  // logging): the closed-form leg kinematics on the joint cos/sin the next
+  // physics step uses anyway, so no extra sincos. Equals
+  // model().footPositionsWorld(truth()) to rounding.
+  void footPositionsWorld(Vec3 p[kNumLegs]) const;
   // Joint torque applied in the last physics step (motor output + friction).
   const Vec12& appliedJointTorque() const { return tau_applied_; }
   // True once the state stopped being finite (the integration blew up);
@@ -108,6 +114,7 @@ class RobotSimulator {
   bool any_trunk_contact_ = false;
 
   dyn::RobotState state_;
+  JointTrig trig_;  // = jointTrig(state_.q), kept current by reset() and physicsStep()
   double time_ = 0.0;
   bool diverged_ = false;
   ContactPointState foot_state_[kNumLegs];

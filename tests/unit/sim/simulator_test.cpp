@@ -335,3 +335,33 @@ TEST(Simulator, SensedTorqueIsTheMeanOverTheActuatorSubsteps) {
   EXPECT_GT(partly_saturated, 0);
   EXPECT_GT(never_saturated, 0);
 }
+
+// footPositionsWorld (closed-form legs on the simulator's cached joint
+// cos/sin) against the tree kinematics of the model, on states reached by
+// stepping (so the cache has been refreshed by physics steps) and after a
+// reset to an arbitrary pose.
+TEST(Simulator, FootPositionsEqualTheTreeKinematics) {
+  RobotSimulator sim;
+  auto check = [&](const char* what) {
+    Vec3 fast[kNumLegs], tree[kNumLegs];
+    sim.footPositionsWorld(fast);
+    sim.model().footPositionsWorld(sim.truth(), tree);
+    for (int leg = 0; leg < kNumLegs; ++leg) EXPECT_LT((fast[leg] - tree[leg]).norm(), 1e-12) << what << " leg " << leg;
+  };
+  sim.resetStanding();
+  check("standing");
+  ActuatorCommand c;
+  for (int j = 0; j < kNumJoints; ++j) {
+    c.joint[j].q_ref = config::kStandJoint[j % kJointsPerLeg] + 0.3 * ((j % 5) - 2);
+    c.joint[j].kp = 60.0;
+    c.joint[j].kd = 1.0;
+  }
+  for (int i = 0; i < 50; ++i) sim.step(c, 1e-3);
+  check("moving");
+  dyn::RobotState s;
+  s.orientation = Quat(Eigen::AngleAxisd(0.7, Vec3(0.3, -0.5, 0.8).normalized()));
+  s.position = Vec3(0.4, -1.2, 0.9);
+  for (int j = 0; j < kNumJoints; ++j) s.q[j] = 0.37 * j - 2.0;
+  sim.reset(s);
+  check("reset");
+}
