@@ -73,6 +73,13 @@ void FirmwareApp::canRx(void* self) {
   a->tick_ = int64_t(a->sched_.tickIndex());
   a->t_ = double(a->tick_) * (double(kT.period_ns) * 1e-9);
   a->io_.receive(a->tick_, a->t_);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int64_t last = a->io_.lastReplyTick(j);
+    if (last >= 0 && last != a->tick_) {
+      ++a->reply_gap_ticks_;
+      break;
+    }
+  }
   if (a->mode_ != AppMode::kRun) a->startupRx();
 }
 

@@ -87,6 +87,11 @@ class FirmwareApp {
   // Ticks (in kRun) on which the plan stage did nothing because estimate
   // reported the controller SAFE; control still ran (damping command).
   int64_t plansSkipped() const { return plans_skipped_; }
+  // Ticks on which some motor that had answered before sent no reply (it
+  // came a tick late, or not at all). 0 means every reply arrived before
+  // the next can_rx: the run saw the robot (or emulator) with no extra
+  // delay; the supervisor's watchdog only acts after 5 such ticks in a row.
+  int64_t replyGapTicks() const { return reply_gap_ticks_; }
 
  private:
   struct Taps {
@@ -124,6 +129,7 @@ class FirmwareApp {
   double t_ = 0.0;             // controller time of this tick, s
   bool estimate_ok_ = false;   // this tick's estimateStage result (false: SAFE, plan skipped)
   int64_t plans_skipped_ = 0;  // ticks in kRun whose plan stage was skipped (controller SAFE)
+  int64_t reply_gap_ticks_ = 0;
   ActuatorCommand cmd_{};      // the controller's command
   const ActuatorCommand* out_ = nullptr;  // what can_tx sends this tick (null: nothing)
   int64_t overrun_safe_ = 0;

@@ -285,11 +285,11 @@ int main(int argc, char** argv) {
     fw::TickStats ts;
     a.scheduler().readTick(ts);
     std::printf("omnileap-fw: %llu ticks, mode %s, phase %s, jumps issued %d, started %d, landed %d; safe state %s; "
-                "wall %.1f s, tick %lld us%s, missed ticks %llu\n",
+                "wall %.1f s, tick %lld us%s, missed ticks %llu, tick max %.0f us, reply gaps %lld\n",
                 (unsigned long long)ran, fw::appModeName(a.mode()), jump::toString(st.phase), a.jumpsIssued(),
                 st.jumps_started, st.jumps_landed, a.supervisor().safe() ? "ENTERED" : "never", wall_s,
                 (long long)(a.scheduler().periodNs() / 1000), o.tick_us > 0 ? " (slowed, --tick-us)" : "",
-                (unsigned long long)ts.missed);
+                (unsigned long long)ts.missed, double(ts.max_ns) * 1e-3, (long long)a.replyGapTicks());
     return rc;
   }
 

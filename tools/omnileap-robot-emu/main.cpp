@@ -173,13 +173,18 @@ int main(int argc, char** argv) {
   long long n = 0;
   bool powered = false;
   uint64_t waits = 0;  // lockstep: times it waited for the rest of a set
+  int64_t step_sum_ns = 0, step_max_ns = 0;  // lockstep: model step + replies
   while (!g_stop.load() && (max_ticks == 0 || n < max_ticks)) {
     for (auto& a : adapters) a->pump();  // host bytes -> frames, queued frames -> host
     if (lockstep) {
       // The model does not move until a whole command set is in: no hold
       // needed before the firmware's first frames, and no pace to keep.
       if (emu.receiveCommandSet()) {
+        const int64_t s0 = platform::monotonicNs();
         emu.step(1e-3);
+        const int64_t ds = platform::monotonicNs() - s0;
+        step_sum_ns += ds;
+        if (ds > step_max_ns) step_max_ns = ds;
         for (auto& a : adapters) a->pump();
         ++n;
         continue;
@@ -216,8 +221,11 @@ int main(int argc, char** argv) {
                 n, in_mode, cmds, sim.truth().position.z(),
                 lockstep ? "lockstep (one tick per command set)" : "paced at 1 kHz", wall_s,
                 wall_s > 0 ? double(n) * 1e-3 / wall_s * 100.0 : 0.0);
-    if (lockstep) std::printf("omnileap-robot-emu: lockstep waited %llu times for the rest of a command set\n",
-                              (unsigned long long)waits);
+    if (lockstep)
+      std::printf("omnileap-robot-emu: lockstep waited %llu times for the rest of a command set; model step + "
+                  "replies mean %.0f us, max %.0f us\n",
+                  (unsigned long long)waits, n > 0 ? double(step_sum_ns) * 1e-3 / double(n) : 0.0,
+                  double(step_max_ns) * 1e-3);
   }
   return 0;
 }

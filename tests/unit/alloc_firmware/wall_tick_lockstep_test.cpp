@@ -10,7 +10,10 @@
 //    3 missed slots per tick after the first (why --tick-us exists).
 //  - The emulator in lockstep (receiveCommandSet + step) finds exactly one
 //    complete command set after every firmware tick, from the first, and the
-//    run is bit-identical to the in-process tick() after every firmware tick.
+//    run is bit-identical to the in-process tick() after every firmware tick,
+//    with no reply gap (FirmwareApp::replyGapTicks).
+//  - An emulator serving only after every 2nd firmware tick (replies a tick
+//    late half the time): the gaps counted, tick by tick worked out below.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -135,6 +138,25 @@ TEST(Lockstep, EmulatorInLockstepGivesTheInProcessRun) {
   EXPECT_EQ(lock->emu->ticks(), kTicks);
   expectOneJumpLandedNeverSafe(*lock);
   EXPECT_EQ(firstDifference(*ref, *lock), -1);
+  EXPECT_EQ(lock->app->replyGapTicks(), 0);
+  EXPECT_EQ(ref->app->replyGapTicks(), 0);
+}
+
+TEST(Lockstep, LateRepliesAreCountedAsReplyGaps) {
+  auto r = std::make_unique<FwRun>(1000000);
+  // The emulator serves after firmware ticks 1, 3, 5, ... (both queued sets).
+  // Tick 0 and 1: no motor has answered yet (no gap). After tick 1 the
+  // replies to sets 0 and 1 go out; tick 2 reads them; tick 3 reads nothing
+  // (gap); tick 4 reads sets 2 and 3; ... gaps on ticks 3, 5, ..., 19.
+  for (int k = 0; k < 20; ++k) {
+    r->clock.set(r->ideal);
+    r->ideal = r->app->tick(r->ideal);
+    if (k % 2 == 1)
+      while (r->emu->receiveCommandSet()) r->emu->step(1e-3);
+  }
+  EXPECT_EQ(r->emu->ticks(), 20);
+  EXPECT_EQ(r->app->replyGapTicks(), 9);
+  EXPECT_EQ(r->app->mode(), fw::AppMode::kStartup) << "one-tick gaps are within the start-up's timeouts";
 }
 
 }  // namespace
