@@ -40,6 +40,26 @@ if command -v valgrind >/dev/null; then
 else
   echo "valgrind not installed: no instruction counts"
 fi
+# The firmware's worst tick in instructions (tests/bench/fw_tick): every
+# tick of a start-up plus the eight directions, each its own callgrind dump
+# with collection on inside app.tick() only. Preemption cannot change these.
+fwt="$out/callgrind-bin/fw_tick"
+if command -v valgrind >/dev/null && [ -x "$fwt" ]; then
+  echo "== firmware tick instructions, tick by tick (valgrind --tool=callgrind, one dump per tick)"
+  # The dumps (~50 KB per tick) stream through a pipe (callgrind reopens its
+  # output file for every dump: /dev/fd/3 is the pipe) and only each dump's
+  # "summary:" line is kept.
+  rm -f "$out/fw_tick.summaries" "$out/fw_tick.phases"
+  { valgrind --tool=callgrind --collect-atstart=no --combine-dumps=yes --dump-line=no \
+      --callgrind-out-file=/dev/fd/3 "$fwt" --per-tick-instr "$out/fw_tick.phases" 3>&1 >/dev/null 2>&1; \
+    echo "exit $?" >&2; } 2> "$out/fw_tick.status" | grep '^summary:' > "$out/fw_tick.summaries"
+  if grep -q '^exit 0$' "$out/fw_tick.status"; then
+    python3 tests/bench/fw_tick/tick_instr_summary.py "$out/fw_tick.summaries" "$out/fw_tick.phases" \
+      "$out/parts/fw_tick_instr.json" || echo "fw_tick summary FAILED"
+  else
+    echo "fw_tick under callgrind FAILED ($(cat "$out/fw_tick.status"))"
+  fi
+fi
 python3 - "$out" <<'PY'
 import json, os, sys, glob
 out = sys.argv[1]
