@@ -15,6 +15,7 @@
 //     and the phase of the max into firmware.json (`tick_instructions`).
 #include <valgrind/callgrind.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -144,6 +145,14 @@ int main(int argc, char** argv) {
   // Per phase, so that the per-tick instruction counts (all phases) can be
   // read as times: the WBC phases cost most.
   for (const auto& kv : by_phase) run.record("firmware_tick_" + kv.first, bench::summarize(kv.second));
+  // STAND and LANDING alternate WBC ticks (500 Hz) with cheap ones, so their
+  // median is either mode; the 75th percentile is the WBC ticks' median.
+  for (const char* ph : {"STAND", "LANDING"}) {
+    std::vector<double> v = by_phase[ph];
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    run.recordValue(std::string("firmware_tick_") + ph + "_p75_ns", v[(v.size() * 3) / 4]);
+  }
   run.recordValue("firmware_jumps_issued", app.jumpsIssued());
   run.recordValue("firmware_restarts", app.restarts());
   if (app.mode() != fw::AppMode::kRun || app.restarts() != 0) {
