@@ -2,20 +2,24 @@
 
 #include <cmath>
 
+#include "control/dynamics/joint_sincos.hpp"
+#include "control/dynamics/leg_trig_kinematics.hpp"
+
 namespace omnileap::wbc {
 
 FootTerms::FootTerms() {
   for (int i = 0; i < kNumLegs; ++i) leg_[i] = kin::legParams(i);
 }
 
-Vec3 FootTerms::legBiasAcceleration(const kin::LegParams& p, const Vec3& q, const Vec3& qd) {
+namespace {
+
+// a_leg on the joint cos/sin (see legBiasAcceleration below).
+Vec3 legBias(const kin::LegParams& p, const dyn::LegTrig& t, const Vec3& qd) {
   // p = Rx(q0) u, u = (l2 s1 + l3 s12, d, -l2 c1 - l3 c12). With qdd = 0:
   //   p'' = Rx'' u qd0^2 + 2 Rx' u' qd0 + Rx u'',
   //   u'  = (l2 c1 qd1 + l3 c12 qd12, 0, l2 s1 qd1 + l3 s12 qd12),
   //   u'' = (-l2 s1 qd1^2 - l3 s12 qd12^2, 0, l2 c1 qd1^2 + l3 c12 qd12^2).
-  const double s0 = std::sin(q[0]), c0 = std::cos(q[0]);
-  const double s1 = std::sin(q[1]), c1 = std::cos(q[1]);
-  const double s12 = std::sin(q[1] + q[2]), c12 = std::cos(q[1] + q[2]);
+  const double s0 = t.s0, c0 = t.c0, s1 = t.s1, c1 = t.c1, s12 = t.s12, c12 = t.c12;
   const double w0 = qd[0], w1 = qd[1], w12 = qd[1] + qd[2];
   const double d = p.side * p.l1;
   const double uy = d, uz = -p.l2 * c1 - p.l3 * c12;
@@ -31,14 +35,27 @@ Vec3 FootTerms::legBiasAcceleration(const kin::LegParams& p, const Vec3& q, cons
   return a;
 }
 
+}  // namespace
+
+Vec3 FootTerms::legBiasAcceleration(const kin::LegParams& p, const Vec3& q, const Vec3& qd) {
+  double c[3], sn[3];
+  for (int j = 0; j < 3; ++j) c[j] = std::cos(q[j]), sn[j] = std::sin(q[j]);
+  return legBias(p, dyn::legTrig(c, sn, 0), qd);
+}
+
 void FootTerms::compute(const dyn::RobotState& s, const Mat3& R, dyn::Mat3V J[kNumLegs], Vec3 Jdot_v[kNumLegs],
                         Vec3 p_body[kNumLegs]) const {
   const Vec3& w = s.omega_body;
+  // One sincos per joint, four joints at a time, for the positions, the
+  // Jacobians and the bias accelerations (6 libm sin/cos pairs per leg before).
+  double cq[kNumJoints], sq[kNumJoints];
+  dyn::sinCosLanes<kNumJoints>(s.q.data(), sq, cq);
   for (int i = 0; i < kNumLegs; ++i) {
-    const Vec3 q = s.q.segment<3>(3 * i), qd = s.qd.segment<3>(3 * i);
+    const Vec3 qd = s.qd.segment<3>(3 * i);
+    const dyn::LegTrig t = dyn::legTrig(cq, sq, i);
     Vec3 p_leg;
     Mat3 J_leg;
-    kin::footPositionAndJacobian(leg_[i], q, p_leg, J_leg);
+    dyn::footPositionAndJacobian(leg_[i], t, p_leg, J_leg);
     const Vec3 p = p_leg + leg_[i].abad_location;
     p_body[i] = p;
     J[i].setZero();
@@ -47,7 +64,7 @@ void FootTerms::compute(const dyn::RobotState& s, const Mat3& R, dyn::Mat3V J[kN
     J[i].middleCols<3>(6 + 3 * i) = R * J_leg;
     const Vec3 pd = J_leg * qd;  // foot velocity relative to the body
     const Vec3 vel = s.v_body + w.cross(p) + pd;
-    Jdot_v[i] = R * (w.cross(vel) + w.cross(pd) + legBiasAcceleration(leg_[i], q, qd));
+    Jdot_v[i] = R * (w.cross(vel) + w.cross(pd) + legBias(leg_[i], t, qd));
   }
 }
 

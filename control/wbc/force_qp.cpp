@@ -8,19 +8,27 @@ namespace omnileap::wbc {
 namespace {
 
 // In-place Cholesky A = L L' of a 6x6 SPD matrix (lower triangle of L
-// returned). A hand-written one: Eigen's LLT trips GCC 12's
-// -Wmaybe-uninitialized inside its AVX-512 reductions under -Werror.
-bool cholesky6(Mat6& A) {
+// returned, and the reciprocals of its diagonal). A hand-written one:
+// Eigen's LLT trips GCC 12's -Wmaybe-uninitialized inside its AVX-512
+// reductions under -Werror. Unrolled (the inner bounds are constants once
+// the outer loop is), with the divisions by the diagonal as products: as
+// plain loops the elimination was ~5k instructions, 1/8 of a WBC call.
+bool cholesky6(Mat6& A, double inv_diag[6]) {
+#pragma GCC unroll 6
   for (int j = 0; j < 6; ++j) {
     double djj = A(j, j);
+#pragma GCC unroll 6
     for (int k = 0; k < j; ++k) djj -= A(j, k) * A(j, k);
     if (!(djj > 0.0)) return false;
     const double ljj = std::sqrt(djj);
     A(j, j) = ljj;
+    inv_diag[j] = 1.0 / ljj;
+#pragma GCC unroll 6
     for (int i = j + 1; i < 6; ++i) {
       double a = A(i, j);
+#pragma GCC unroll 6
       for (int k = 0; k < j; ++k) a -= A(i, k) * A(j, k);
-      A(i, j) = a / ljj;
+      A(i, j) = a * inv_diag[j];
     }
   }
   return true;
@@ -28,17 +36,21 @@ bool cholesky6(Mat6& A) {
 
 // Solves L L' X = X in place, column by column.
 template <int C>
-void choleskySolve6(const Mat6& L, Eigen::Matrix<double, 6, C>& X) {
+void choleskySolve6(const Mat6& L, const double inv_diag[6], Eigen::Matrix<double, 6, C>& X) {
   for (int c = 0; c < C; ++c) {
+#pragma GCC unroll 6
     for (int i = 0; i < 6; ++i) {
       double a = X(i, c);
+#pragma GCC unroll 6
       for (int k = 0; k < i; ++k) a -= L(i, k) * X(k, c);
-      X(i, c) = a / L(i, i);
+      X(i, c) = a * inv_diag[i];
     }
+#pragma GCC unroll 6
     for (int i = 5; i >= 0; --i) {
       double a = X(i, c);
+#pragma GCC unroll 6
       for (int k = i + 1; k < 6; ++k) a -= L(k, i) * X(k, c);
-      X(i, c) = a / L(i, i);
+      X(i, c) = a * inv_diag[i];
     }
   }
 }
@@ -59,12 +71,13 @@ Vec12 referenceForces(double mass, double gravity, const bool contact[kNumLegs])
 bool eliminateBaseRelaxation(const dyn::MatV& H, const dyn::VecV& c, const dyn::Mat3V J[kNumLegs],
                              const dyn::VecV& vdot_cmd, Mat6x12& B, Vec6& d) {
   Mat6 L = H.topLeftCorner<6, 6>();
-  if (!cholesky6(L)) return false;
+  double inv_diag[6];
+  if (!cholesky6(L, inv_diag)) return false;
   for (int i = 0; i < kNumLegs; ++i) B.middleCols<3>(3 * i) = J[i].leftCols<6>().transpose();
-  choleskySolve6<kQpVars>(L, B);
+  choleskySolve6<kQpVars>(L, inv_diag, B);
   d.noalias() = H.topRows<6>() * vdot_cmd;
   d += c.head<6>();
-  choleskySolve6<1>(L, d);
+  choleskySolve6<1>(L, inv_diag, d);
   return true;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "control/dynamics/leg_trig_kinematics.hpp"
 #include "hil/model/articulated_body.hpp"
 
 namespace omnileap::hil {
@@ -30,23 +31,10 @@ void kneePositionAndJacobian(const kin::LegParams& lp, const JointTrig& trig, in
       r.y(), c0 * dz, 0.0;
 }
 
-// Foot relative to the abad joint (body axes) and its Jacobian, the closed
-// form of kin::footPositionAndJacobian with the joint cos/sin the ABA also
-// uses (angle sum for hip + knee): one sincos per joint per physics step.
+// Foot relative to the abad joint (body axes) and its Jacobian on the joint
+// cos/sin the ABA also uses: one sincos per joint per physics step.
 void footPositionAndJacobian(const kin::LegParams& p, const JointTrig& trig, int leg, Vec3& pos, Mat3& J) {
-  const int j = 3 * leg;
-  const double s0 = trig.s[j], c0 = trig.c[j];
-  const double sa = trig.s[j + 1], ca = trig.c[j + 1];
-  const double sb = sa * trig.c[j + 2] + ca * trig.s[j + 2], cb = ca * trig.c[j + 2] - sa * trig.s[j + 2];
-  const double d = p.side * p.l1;
-  const double xa = p.l2 * sa + p.l3 * sb;
-  const double za = -p.l2 * ca - p.l3 * cb;
-  pos << xa, c0 * d - s0 * za, s0 * d + c0 * za;
-  const double dx1 = p.l2 * ca + p.l3 * cb, dz1 = xa;
-  const double dx2 = p.l3 * cb, dz2 = p.l3 * sb;
-  J << 0.0, dx1, dx2,                    //
-      -pos[2], -s0 * dz1, -s0 * dz2,     //
-      pos[1], c0 * dz1, c0 * dz2;
+  dyn::footPositionAndJacobian(p, dyn::legTrig(trig.c, trig.s, leg), pos, J);
 }
 
 // Solves H x = b for the symmetric positive definite mass matrix by an

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/dynamics/joint_sincos.hpp"
+#include "control/dynamics/leg_trig_kinematics.hpp"
 
 using namespace omnileap;
 
@@ -74,4 +75,26 @@ TEST(JointSinCos, HugeAndNonFiniteAnglesTakeLibm) {
   EXPECT_EQ(c[1], std::cos(x[1]));
   EXPECT_TRUE(std::isnan(s[2]) && std::isnan(c[2]));
   EXPECT_TRUE(std::isnan(s[3]) && std::isnan(c[3]));
+}
+
+// The closed-form leg kinematics on joint cos/sin (leg_trig_kinematics.hpp,
+// angle sums for hip + knee) against kin::footPositionAndJacobian.
+TEST(LegTrigKinematics, EqualsTheLegKinematicsOfControlKinematics) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-3.5, 3.5);
+  double worst = 0.0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    double q[12], s[12], c[12];
+    for (double& x : q) x = U(rng);
+    dyn::sinCosLanes<12>(q, s, c);
+    for (int leg = 0; leg < 4; ++leg) {
+      const kin::LegParams p = kin::legParams(leg);
+      Vec3 pos, pos_ref;
+      Mat3 J, J_ref;
+      dyn::footPositionAndJacobian(p, dyn::legTrig(c, s, leg), pos, J);
+      kin::footPositionAndJacobian(p, Vec3(q[3 * leg], q[3 * leg + 1], q[3 * leg + 2]), pos_ref, J_ref);
+      worst = std::max({worst, (pos - pos_ref).lpNorm<Eigen::Infinity>(), (J - J_ref).lpNorm<Eigen::Infinity>()});
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
 }
