@@ -5,6 +5,7 @@
 
 #include "control/dynamics/leg_trig_kinematics.hpp"
 #include "hil/model/articulated_body.hpp"
+#include "hil/sim/lane_tanh.hpp"
 
 namespace omnileap::hil {
 
@@ -77,6 +78,21 @@ RobotSimulator::RobotSimulator(const SimConfig& cfg) : cfg_(cfg), imu_model_(cfg
     act_[j] = actuatorParamsForJoint(j);
     act_[j].dry_friction_velocity = cfg_.dry_friction_velocity;
     act_[j].voltage_limit = cfg_.voltage_limit;
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    ActuatorLanes& al = act_lanes_[j / 4];
+    const ActuatorParams& a = act_[j];
+    const int l = j % 4;
+    al.tau_max[l] = a.tau_max;
+    al.gear_ratio[l] = a.gear_ratio;
+    al.kt15[l] = 1.5 * a.motor_kt;
+    al.resistance[l] = a.resistance;
+    al.emf_per_qd[l] = 2.0 * a.motor_kt * a.gear_ratio;
+    al.battery_voltage[l] = a.battery_voltage;
+    al.motor_tau_max[l] = a.motor_tau_max;
+    al.damping[l] = a.damping;
+    al.dry_friction[l] = a.dry_friction;
+    al.dry_friction_velocity[l] = a.dry_friction_velocity;
   }
   // Corners of the trunk box: length 2 * abad x, width 2 * abad y, height 0.10
   // (Cheetah-Software's body box), centred on the body origin.
@@ -160,28 +176,72 @@ void RobotSimulator::computeActuators(const ActuatorCommand& cmd, double h) {
   // actuator_substeps instants of the step along the joint's motion
   // q + qd t (the velocity is held inside one step) and apply the mean, so
   // saturation and the back-EMF limit act per sub-step.
+  //
+  // Four joints at a time (SIMD lanes) for the common case. The PD torque
+  // is linear in the sub-step index and the pass-through set of the motor
+  // is an interval: when the first and the last sub-step pass through
+  // unchanged, all do, and the mean of the arithmetic sequence is the mean
+  // of its ends (equal to rounding). Only a joint whose ends do not both
+  // pass (saturation) runs its sub-steps through the scalar motor model.
+  // The lane arithmetic is the scalar functions' (actuator_model.hpp),
+  // operation for operation.
+  using L = Eigen::Array<double, 4, 1>;
   const int ns = cfg_.actuator_substeps;
   const double dts = h / ns;
-  for (int j = 0; j < kNumJoints; ++j) {
-    const JointCommand c = commandFinite(cmd.joint[j]) ? cmd.joint[j] : JointCommand{};
-    const double q = state_.q[j], qd = state_.qd[j];
-    if (c.kp == 0.0 || qd == 0.0) {  // the sub-steps would all be equal
-      tau_measured_[j] = motorOutputTorque(act_[j], pdTorque(c, q, qd), qd);
-    } else {
-      // The PD torque is linear in the sub-step index and the pass-through
-      // set of the motor is an interval: when the first and the last
-      // sub-step pass through unchanged, all do, and the mean of the
-      // arithmetic sequence is the mean of its ends (equal to rounding).
-      const double t0 = pdTorque(c, q, qd), t1 = pdTorque(c, q + qd * ((ns - 1) * dts), qd);
-      if (motorPassesThrough(act_[j], t0, qd) && motorPassesThrough(act_[j], t1, qd)) {
-        tau_measured_[j] = 0.5 * (t0 + t1);
-      } else {
-        double sum = 0.0;
-        for (int k = 0; k < ns; ++k) sum += motorOutputTorque(act_[j], pdTorque(c, q + qd * (k * dts), qd), qd);
-        tau_measured_[j] = sum / ns;
+  const double t_last = (ns - 1) * dts;
+  for (int b = 0; b < kNumJoints; b += 4) {
+    const ActuatorLanes& al = act_lanes_[b / 4];
+    L kp, kd, q_ref, qd_ref, tau_ff;
+    for (int l = 0; l < 4; ++l) {
+      const JointCommand& c = cmd.joint[b + l];
+      kp[l] = c.kp, kd[l] = c.kd, q_ref[l] = c.q_ref, qd_ref[l] = c.qd_ref, tau_ff[l] = c.tau_ff;
+    }
+    // Any non-finite field makes this NaN (finite sums that overflow too,
+    // which only costs the exact per-joint check below).
+    if (!std::isfinite(((kp + kd + q_ref + qd_ref + tau_ff) * 0.0).sum())) {
+      for (int l = 0; l < 4; ++l) {
+        if (commandFinite(cmd.joint[b + l])) continue;
+        kp[l] = kd[l] = q_ref[l] = qd_ref[l] = tau_ff[l] = 0.0;  // = JointCommand{}
       }
     }
-    tau_applied_[j] = tau_measured_[j] + (cfg_.joint_friction ? jointFriction(act_[j], qd) : 0.0);
+    const L q = state_.q.segment<4>(b).array(), qd = state_.qd.segment<4>(b).array();
+    const L damp = kd * (qd_ref - qd);
+    const L t0 = kp * (q_ref - q) + damp + tau_ff;
+    const L t1 = kp * (q_ref - (q + qd * t_last)) + damp + tau_ff;
+    // motorPassesThrough of both ends (|x| <= m is x >= -m && x <= m, also for NaN).
+    const L emf = al.emf_per_qd * qd;
+    const L tm0 = t0 / al.gear_ratio, tm1 = t1 / al.gear_ratio;
+    const L v0 = tm0 / al.kt15 * al.resistance + emf, v1 = tm1 / al.kt15 * al.resistance + emf;
+    const bool vl = cfg_.voltage_limit;
+    // With kp = 0 or qd = 0, t1 == t0 exactly and the mean below is t0, so
+    // the scalar code's "all sub-steps equal" case needs no lane of its own.
+    L tau = 0.5 * (t0 + t1);
+    for (int l = 0; l < 4; ++l) {
+      const bool p0 = std::fabs(t0[l]) <= al.tau_max[l] &&
+                      (!vl || (std::fabs(v0[l]) <= al.battery_voltage[l] && std::fabs(tm0[l]) <= al.motor_tau_max[l]));
+      const bool p1 = std::fabs(t1[l]) <= al.tau_max[l] &&
+                      (!vl || (std::fabs(v1[l]) <= al.battery_voltage[l] && std::fabs(tm1[l]) <= al.motor_tau_max[l]));
+      if (p0 && p1) continue;
+      const int j = b + l;
+      if (kp[l] == 0.0 || qd[l] == 0.0) {  // the sub-steps are all equal
+        tau[l] = motorOutputTorque(act_[j], t0[l], qd[l]);
+      } else {
+        JointCommand c;
+        c.kp = kp[l], c.kd = kd[l], c.q_ref = q_ref[l], c.qd_ref = qd_ref[l], c.tau_ff = tau_ff[l];
+        double sum = 0.0;
+        for (int k = 0; k < ns; ++k)
+          sum += motorOutputTorque(act_[j], pdTorque(c, q[l] + qd[l] * (k * dts), qd[l]), qd[l]);
+        tau[l] = sum / ns;
+      }
+    }
+    tau_measured_.segment<4>(b) = tau.matrix();
+    // jointFriction, lane-wise (tanh by tanhLanes, ~1 ulp of std::tanh).
+    if (cfg_.joint_friction) {
+      const L fr = -al.damping * qd - al.dry_friction * tanhLanes(qd / al.dry_friction_velocity);
+      tau_applied_.segment<4>(b) = tau_measured_.segment<4>(b) + fr.matrix();
+    } else {
+      tau_applied_.segment<4>(b) = tau_measured_.segment<4>(b);
+    }
   }
 }
 

@@ -108,6 +108,12 @@ class RobotSimulator {
   LegBatchAba aba_{model_};  // the model's lane constants for the four-legs-at-once ABA
   kin::LegParams legs_[kNumLegs];
   ActuatorParams act_[kNumJoints];
+  // act_ of joints 4i..4i+3 as SIMD lanes (computeActuators).
+  struct ActuatorLanes {
+    Eigen::Array<double, 4, 1> tau_max, gear_ratio, kt15, resistance, emf_per_qd, battery_voltage, motor_tau_max,
+        damping, dry_friction, dry_friction_velocity;
+  };
+  ActuatorLanes act_lanes_[kNumJoints / 4];
   Vec3 trunk_points_[kNumTrunkPoints];
   double trunk_reach_ = 0.0;  // farthest trunk corner from the body origin
   double knee_reach_ = 0.0;   // farthest knee surface from its abad joint
