@@ -64,6 +64,10 @@ void FirmwareApp::restart() {
 
 void FirmwareApp::onOverrunSafe(void* self, int /*stage*/) {
   auto* a = static_cast<FirmwareApp*>(self);
+  if (!a->cfg_.overrun_safe) {
+    ++a->overrun_safe_suppressed_;
+    return;
+  }
   ++a->overrun_safe_;
   a->sup_.forceSafe(a->tick_);
 }

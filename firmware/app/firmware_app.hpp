@@ -43,6 +43,12 @@ struct AppConfig {
   // count ticks; the scheduler paces, accounts jitter/missed ticks and
   // scales the stage budgets by this period (scaledStageTable).
   int64_t wall_period_ns = kT.period_ns;
+  // false (omnileap-fw --no-overrun-safe, only for machines whose timing is
+  // not the robot's, e.g. a TCG VM translating code on its first run): the
+  // scheduler's K-consecutive-overrun policy is counted
+  // (overrunSafeSuppressed) instead of forcing the safe state. Overruns are
+  // still counted per stage; every other safe-state cause is unchanged.
+  bool overrun_safe = true;
 };
 
 // What the monitor stage publishes (seqlock; any thread may read).
@@ -92,6 +98,10 @@ class FirmwareApp {
   // the next can_rx: the run saw the robot (or emulator) with no extra
   // delay; the supervisor's watchdog only acts after 5 such ticks in a row.
   int64_t replyGapTicks() const { return reply_gap_ticks_; }
+  // Times the K-overrun policy forced SAFE, and (overrun_safe = false) times
+  // it would have.
+  int64_t overrunSafeEntries() const { return overrun_safe_; }
+  int64_t overrunSafeSuppressed() const { return overrun_safe_suppressed_; }
 
  private:
   struct Taps {
@@ -133,6 +143,7 @@ class FirmwareApp {
   ActuatorCommand cmd_{};      // the controller's command
   const ActuatorCommand* out_ = nullptr;  // what can_tx sends this tick (null: nothing)
   int64_t overrun_safe_ = 0;
+  int64_t overrun_safe_suppressed_ = 0;
   const StartupOutput* startup_out_ = nullptr;  // this tick's start-up output
   int next_ = 0;               // next program entry
   int issued_ = 0;

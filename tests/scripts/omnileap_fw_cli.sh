@@ -71,7 +71,7 @@ PY
 
 # Bad options: non-zero with a message.
 for args in "--bogus" "--timing" "--timing abc --sim" "--sim --program 0:abc" "--sim --can vcan0" "" "--sim --paced" \
-    "--timing 10 --tick-us 4000" "--sim --fast --tick-us 4000" "--sim --tick-us 999" "--sim --tick-us"; do
+    "--timing 10 --tick-us 4000" "--sim --fast --tick-us 4000" "--sim --tick-us 999" "--sim --tick-us" "--timing 10 --no-overrun-safe"; do
   # shellcheck disable=SC2086
   "$BIN" $args >"$tmp/o" 2>"$tmp/e" && fail "'$args' exited 0"
   [ -s "$tmp/e" ] || fail "'$args' printed no message"
@@ -86,6 +86,10 @@ done
 head -1 "$tmp/o" | grep -q "^omnileap-fw: wall tick 2000 us: every tick is still 1000 us of robot time" || fail "--tick-us not announced first"
 grep -q "^omnileap-fw: 50 ticks, mode startup, .*tick 2000 us (slowed, --tick-us)" "$tmp/o" || fail "--tick-us summary"
 grep -q "safe state never" "$tmp/o" || fail "summary does not say the safe state was never entered"
+"$BIN" --sim --ticks 20 --no-overrun-safe --no-rt >"$tmp/o" 2>"$tmp/e" || { cat "$tmp/e"; fail "--sim --no-overrun-safe exited non-zero"; }
+head -1 "$tmp/o" | grep -q "^omnileap-fw: --no-overrun-safe: " || fail "--no-overrun-safe not announced first"
+grep -q "^omnileap-fw: overrun policy off: it would have forced the safe state [0-9]* times; overruns: can_rx " "$tmp/o" \
+  || fail "--no-overrun-safe: no overrun report at the end"
 
 # The robot emulator's command line (tools/omnileap-robot-emu), when built.
 EMU=${OMNILEAP_BIN:-build/bin}/omnileap-robot-emu

@@ -142,6 +142,13 @@ int main(int argc, char** argv) {
                 double(cfg.wall_period_ns) / double(config::kTiming.period_ns));
     std::fflush(stdout);
   }
+  if (o.no_overrun_safe) {
+    cfg.overrun_safe = false;
+    std::printf("omnileap-fw: --no-overrun-safe: a required stage over its budget %u ticks in a row is counted, "
+                "not a safe state (timing here is not the robot's); all other safe-state causes unchanged\n",
+                unsigned(config::kTiming.max_consecutive_overruns));
+    std::fflush(stdout);
+  }
   cfg.log_frames = !o.log_can.empty();
   cfg.log_rows = !o.log_csv.empty();
   Logger logger(rings, bus_names);
@@ -290,6 +297,14 @@ int main(int argc, char** argv) {
                 st.jumps_started, st.jumps_landed, a.supervisor().safe() ? "ENTERED" : "never", wall_s,
                 (long long)(a.scheduler().periodNs() / 1000), o.tick_us > 0 ? " (slowed, --tick-us)" : "",
                 (unsigned long long)ts.missed, double(ts.max_ns) * 1e-3, (long long)a.replyGapTicks());
+    if (o.no_overrun_safe) {
+      std::printf("omnileap-fw: overrun policy off: it would have forced the safe state %lld times; overruns:",
+                  (long long)a.overrunSafeSuppressed());
+      for (int i = 0; i < a.scheduler().stageCount(); ++i)
+        std::printf(" %s %llu", a.scheduler().stage(i).name,
+                    (unsigned long long)a.scheduler().stageWork(i).overruns);
+      std::printf("\n");
+    }
     return rc;
   }
 

@@ -32,6 +32,9 @@ Run length:
                           is still 1 ms of robot time (controller, watchdogs and start-up count
                           ticks), so the robot runs N/1000 times slower than real time; stage
                           budgets are scaled by N/1000. Says so at start; not with --timing/--fast
+  --no-overrun-safe       a required stage over its budget K times in a row is counted and
+                          reported, not a safe state: only where timing is not the robot's (a TCG
+                          VM translating code on first use). Says so at start; not with --timing
   --startup-hold N        ticks of the start-up's zero-torque hold (default: the config's, 5 with
                           --sim); a model that starts standing (omnileap-robot-emu) needs a short one
 Logging (written by a non-real-time thread through lock-free rings):
@@ -88,6 +91,8 @@ Options parseArgs(int argc, char** argv) {
       o.startup_hold = int(args.count(a, value(), 1, 100000));
     } else if (a == "--fast") {
       o.fast = true;
+    } else if (a == "--no-overrun-safe") {
+      o.no_overrun_safe = true;
     } else if (a == "--tick-us") {
       o.tick_us = args.count(a, value(), 1000, 1000000);
     } else if (a == "--log-can") {
@@ -127,6 +132,8 @@ Options parseArgs(int argc, char** argv) {
   if (o.fast && !o.sim) args.usageError("--fast only with --sim");
   if (o.tick_us > 0 && o.timing > 0)
     args.usageError("--tick-us slows the wall tick for emulators that cannot keep 1 kHz; --timing measures the real 1 kHz");
+  if (o.no_overrun_safe && o.timing > 0)
+    args.usageError("--no-overrun-safe is for machines whose timing is not the robot's; --timing measures it");
   if (o.tick_us > 0 && o.fast) args.usageError("--tick-us paces the ticks; --fast runs them back to back: not both");
   for (const auto& l : {o.can_ifs, o.slcan_devs}) {
     if (l.size() > size_t(fw::kIoBuses))

@@ -17,6 +17,7 @@ struct Options {
   long long ticks = -1;
   bool fast = false;
   long long tick_us = 0;  // 0: the real period; else the wall tick (robot time stays 1 ms per tick)
+  bool no_overrun_safe = false;  // K consecutive overruns counted, not forcing the safe state
   std::string log_can, log_csv, json;
   long long timing = 0;
   bool paced = false, stress = false;

@@ -12,6 +12,10 @@
 //    complete command set after every firmware tick, from the first, and the
 //    run is bit-identical to the in-process tick() after every firmware tick,
 //    with no reply gap (FirmwareApp::replyGapTicks).
+//  - --no-overrun-safe (AppConfig::overrun_safe = false): with a clock on
+//    which every stage takes 150 us (over the 100 us budgets), the policy
+//    forces SAFE on the 3rd tick when on, and is only counted when off;
+//    every other safe-state cause stays (the supervisor is untouched).
 //  - An emulator serving only after every 2nd firmware tick (replies a tick
 //    late half the time): the gaps counted, tick by tick worked out below.
 #include <gtest/gtest.h>
@@ -29,6 +33,17 @@ using namespace omnileap;
 namespace {
 
 constexpr int kTicks = 4500;  // start-up ~2.3 s, 0.5 s dwell, one jump, landing
+
+// Every read moves time on by step_ns: each stage measures exactly step_ns.
+class SlowClock final : public platform::Clock {
+ public:
+  explicit SlowClock(int64_t step_ns) : step_(step_ns) {}
+  int64_t now_ns() override { return now_ += step_; }
+
+ private:
+  int64_t now_ = 0;
+  int64_t step_;
+};
 
 struct FwRun {
   can::InProcLink l0{"sim0"}, l1{"sim1"}, l2{"sim2"}, l3{"sim3"}, l4{"sim4"};
@@ -157,6 +172,34 @@ TEST(Lockstep, LateRepliesAreCountedAsReplyGaps) {
   EXPECT_EQ(r->emu->ticks(), 20);
   EXPECT_EQ(r->app->replyGapTicks(), 9);
   EXPECT_EQ(r->app->mode(), fw::AppMode::kStartup) << "one-tick gaps are within the start-up's timeouts";
+}
+
+TEST(OverrunPolicy, NoOverrunSafeCountsInsteadOfForcingSafe) {
+  for (const bool policy : {true, false}) {
+    can::InProcLink l0{"s0"}, l1{"s1"}, l2{"s2"}, l3{"s3"}, l4{"s4"};
+    can::CanBus* fw_side[fw::kIoBuses] = {&l0.a(), &l1.a(), &l2.a(), &l3.a(), &l4.a()};
+    can::CanBus* model_side[hil::kEmuBuses] = {&l0.b(), &l1.b(), &l2.b(), &l3.b(), &l4.b()};
+    auto sim = std::make_unique<hil::RobotSimulator>();
+    sim->resetStanding();
+    hil::ActuatorEmulator emu(*sim, model_side);
+    SlowClock clock(150000);  // 150 us per stage: over can_rx's 100 us budget on every tick
+    fw::AppConfig cfg;
+    cfg.startup.hold_ticks = 5;
+    cfg.overrun_safe = policy;
+    auto app = std::make_unique<fw::FirmwareApp>(fw_side, clock, cfg);
+    int64_t ideal = 0;
+    for (int k = 0; k < 10; ++k) {
+      ideal = app->tick(ideal);
+      emu.tick(1e-3);
+      // Every required stage but control (200 us budget) overruns on ticks
+      // 0, 1, 2: the policy fires on tick 2, once for each of those 5 stages.
+      EXPECT_EQ(app->supervisor().safe(), policy && k >= 2) << "policy " << policy << " tick " << k;
+    }
+    EXPECT_EQ(app->overrunSafeEntries(), policy ? 5 : 0);
+    EXPECT_EQ(app->overrunSafeSuppressed(), policy ? 0 : 5);
+    EXPECT_EQ(app->scheduler().stageWork(fw::kStageControl).overruns, 0u);
+    EXPECT_EQ(app->scheduler().stageWork(fw::kStageCanRx).overruns, 10u) << "overruns counted either way";
+  }
 }
 
 }  // namespace
