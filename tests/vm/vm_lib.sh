@@ -12,7 +12,7 @@
 #   vm_add_vcan N...                  prints /init lines creating and raising vcanN
 #   vm_pack ROOT OUT                  newc cpio + gzip of ROOT into OUT
 #   vm_boot INITRD LOG [TIMEOUT_S]    boots it (TCG, 2 vCPUs, 512 MB, serial console to LOG,
-#                                     CR stripped); the exit status of qemu/timeout
+#                                     CRs and escapes stripped); the exit status of qemu/timeout
 
 vm_need_tools() {
   local t
@@ -54,6 +54,7 @@ vm_initrd_root() {
 vm_init_preamble() {
   cat <<'INIT'
 #!/bin/busybox sh
+echo   # the console's last line is "Booting from ROM..": results start on a line of their own
 /bin/busybox --install -s /bin
 mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev
 mkdir -p /dev/pts && mount -t devpts devpts /dev/pts; mount -t tmpfs tmp /tmp
@@ -78,6 +79,8 @@ vm_boot() {
     -kernel "$VM_VMLINUZ" -initrd "$initrd" \
     -append "console=ttyS0 quiet panic=-1" > "$log.raw" 2>&1
   rc=$?
-  tr -d '\r' < "$log.raw" > "$log" && rm -f "$log.raw"
+  # CRs and the terminal escapes of the console (the first line after boot
+  # starts with them) stripped, so result lines can be matched at ^.
+  tr -d '\r' < "$log.raw" | sed -e 's/\x1b\[[0-9;?]*[A-Za-z]//g' -e 's/\x1bc//g' > "$log" && rm -f "$log.raw"
   return $rc
 }
