@@ -443,21 +443,30 @@ void DenseQpSolver<N, M>::addActive(int row, int8_t side, VecN& d, double d2sq, 
       w[b] = detail::loadBlock<N, b>(z.data()) + a * detail::loadBlock<N, b>(jq);
     });
   }
-  {
-    const V4 c = detail::splat(beta * (d(q_) + alpha));
-    double* col = J_.data() + N * q_;
-    detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
-      constexpr int b = decltype(bc)::value;
-      detail::storeBlock<N, b>(detail::loadBlock<N, b>(col) - c * w[b], col);
+  const double cq = beta * (d(q_) + alpha);
+  if constexpr (N <= kUnrollMax) {
+    // Every column, the coefficient 0 before column q: no loop whose trip
+    // count changes with q (its exit branch mispredicts), at the price of
+    // q columns rewritten unchanged.
+    detail::staticFor<0, N>([&](auto jc) __attribute__((always_inline)) {
+      constexpr int j = decltype(jc)::value;
+      const double cj = j > q_ ? beta * d(j) : (j == q_ ? cq : 0.0);
+      const V4 c = detail::splat(cj);
+      double* col = J_.data() + N * j;
+      detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int b = decltype(bc)::value;
+        detail::storeBlock<N, b>(detail::loadBlock<N, b>(col) - c * w[b], col);
+      });
     });
-  }
-  for (int j = q_ + 1; j < N; ++j) {
-    const V4 c = detail::splat(beta * d(j));
-    double* col = J_.data() + N * j;
-    detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
-      constexpr int b = decltype(bc)::value;
-      detail::storeBlock<N, b>(detail::loadBlock<N, b>(col) - c * w[b], col);
-    });
+  } else {
+    for (int j = q_; j < N; ++j) {
+      const V4 c = detail::splat(j == q_ ? cq : beta * d(j));
+      double* col = J_.data() + N * j;
+      detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+        constexpr int b = decltype(bc)::value;
+        detail::storeBlock<N, b>(detail::loadBlock<N, b>(col) - c * w[b], col);
+      });
+    }
   }
   // Column q of R: d(0 .. q-1), -alpha, then exact zeros (the back
   // substitution in addRow relies on the zeros below the diagonal).
@@ -586,7 +595,20 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
       d2sq = (s2[0] + s2[1]) + (s2[2] + s2[3]);
       // Two partial sums (alternate columns): half the serial chain.
       V4 zb[NB] = {}, zb2[NB] = {};
-      int j = q_;
+      if constexpr (N <= kUnrollMax) {
+        // Every column, d_j masked to 0 before q (no q-dependent loop exit).
+        detail::staticFor<0, N>([&](auto jc) __attribute__((always_inline)) {
+          constexpr int jj = decltype(jc)::value;
+          const V4 dj = detail::splat(jj >= q_ ? d(jj) : 0.0);
+          const double* col = J_.data() + N * jj;
+          detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+            constexpr int kb = decltype(bc)::value;
+            if constexpr (jj % 2 == 0) zb[kb] += dj * detail::loadBlock<N, kb>(col);
+            else zb2[kb] += dj * detail::loadBlock<N, kb>(col);
+          });
+        });
+      }
+      int j = N <= kUnrollMax ? N : q_;
       for (; j + 1 < N; j += 2) {
         const V4 dj = detail::splat(d(j)), dj1 = detail::splat(d(j + 1));
         const double* col = J_.data() + N * j;
@@ -628,7 +650,13 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
     }
     // Dual direction r = R^-1 d1: back substitution by columns (column k of
     // R is exactly zero below row k, so a whole-column update leaves the
-    // finished entries r(k+1 ..) unchanged; r(k) is set after it).
+    // finished entries r(k+1 ..) unchanged; r(k) is set after it). The same
+    // loop does the ratio test for the partial step: the largest step
+    // keeping the active inequality multipliers >= 0, t1 = min u_k / r_k over
+    // r_k > 0, the least such k on ties (selects, not branches: the sign of
+    // r_k is data).
+    double t1 = kInf;
+    int l = -1;
     {
       V4 rb[NB];
       const long long qq = q_;
@@ -636,28 +664,26 @@ int DenseQpSolver<N, M>::addRow(const QpProblem<N, M>& p, int i, int8_t side, Ve
         constexpr int kb = decltype(bc)::value;
         rb[kb] = (V4)((detail::I4)detail::loadBlock<N, kb>(d.data()) & (detail::laneIndex<kb>() < qq));
       });
+      // r(k) goes to the scalar array, not back into rb: a scalar store
+      // into a block that the next update reloads whole would stall the
+      // store-to-load forwarding on every k.
+      detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
+        detail::storeBlock<N, decltype(bc)::value>(V4{}, r);
+      });
       for (int k = q_ - 1; k >= 0; --k) {
         const double rk = rb[k / 4][k % 4] * rinv_[k];
+        r[k] = rk;
         const V4 rv = detail::splat(rk);
         const double* col = R_.data() + N * k;
         detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
           constexpr int kb = decltype(bc)::value;
           rb[kb] -= rv * detail::loadBlock<N, kb>(col);
         });
-        rb[k / 4][k % 4] = rk;
-      }
-      detail::staticFor<0, NB>([&](auto bc) __attribute__((always_inline)) {
-        constexpr int kb = decltype(bc)::value;
-        detail::storeBlock<N, kb>(rb[kb], r);
-      });
-    }
-    // Partial step: largest step keeping active inequality multipliers >= 0.
-    double t1 = kInf;
-    int l = -1;
-    for (int k = 0; k < (forced ? 0 : q_); ++k) {
-      if (act_side_[k] != 0 && r[k] > 0.0) {
-        const double t = u_[k] / r[k];
-        if (t < t1) { t1 = t; l = k; }
+        const bool cand = !forced && act_ineq_[k] > 0.0 && rk > 0.0;
+        const double tk = u_[k] / (cand ? rk : 1.0);
+        const bool better = cand && tk <= t1;
+        t1 = better ? tk : t1;
+        l = better ? k : l;
       }
     }
     const double t2 = dependent ? kInf : -slack / d2sq;
