@@ -82,6 +82,7 @@ RobotModel::RobotModel() {
   for (const LinkModel& l : links_) total_mass_ += l.inertia.m;
   base_matrix_ = base_.matrix();
   for (LinkModel& l : links_) l.inertia_matrix = l.inertia.matrix();
+  legs_uniform_ = buildLegLevels(*this, levels_, foot_lanes_);
 }
 
 spatial::Transform RobotModel::jointTransform(int k, double q) const {

@@ -25,6 +25,7 @@
 #pragma once
 
 #include "control/common/types.hpp"
+#include "control/dynamics/leg_lanes.hpp"
 #include "control/dynamics/spatial.hpp"
 
 namespace omnileap::dyn {
@@ -97,6 +98,11 @@ class RobotModel {
   // Joint transform link <- parent at joint angle q.
   spatial::Transform jointTransform(int k, double q) const;
   void kinematics(const RobotState& s, TreeKinematics& kin) const;
+  // The legs as SIMD lanes (leg_lanes.hpp): level 0 abad, 1 hip, 2 knee;
+  // legsUniform() false means the legs differ in topology and the
+  // algorithms run link by link.
+  bool legsUniform() const { return legs_uniform_; }
+  const LegLevelModel& legLevel(int lv) const { return levels_[lv]; }
   // Gravity as the trunk's fictitious spatial acceleration in body coordinates:
   // [0; -R^T g_world] = [0; R^T (0, 0, g)] (Featherstone's base-acceleration trick).
   Vec6 gravityBaseAcceleration(const RobotState& s) const;
@@ -108,6 +114,9 @@ class RobotModel {
   Vec3 foot_offset_[kNumLegs];
   double gravity_ = 9.81;
   double total_mass_ = 0.0;
+  LegLevelModel levels_[3];
+  LegLanes foot_lanes_[3];
+  bool legs_uniform_ = false;
 };
 
 // Knee link index of a leg.

@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "control/dynamics/joint_sincos.hpp"
+#include "control/dynamics/tree_algorithms_legs.hpp"
 
 namespace omnileap::dyn {
 
@@ -188,7 +189,26 @@ void jointRotations(const RobotModel& m, const RobotState& s, AxisRotation E[kNu
 
 }  // namespace
 
+// The four-legs-at-once versions (tree_algorithms_legs.cpp) when the legs
+// share one topology (always for the robot of robot_model.cpp), else the
+// link-by-link ones above.
+namespace {
+struct LaneTrig {
+  lanes::Rot E[3];
+  LaneTrig(const RobotModel& m, const RobotState& s) {
+    double sn[kNumLinks], cs[kNumLinks];
+    sinCosLanes<kNumLinks>(s.q.data(), sn, cs);
+    legRotations(m, cs, sn, E);
+  }
+};
+}  // namespace
+
 void RobotModel::inverseDynamics(const RobotState& s, const VecV& vdot, VecV& gen_force) const {
+  if (legs_uniform_) {
+    const LaneTrig t(*this, s);
+    rneaLegs(*this, s, t.E, vdot, gen_force);
+    return;
+  }
   AxisRotation E[kNumLinks];
   jointRotations(*this, s, E);
   rnea(*this, s, E, vdot, gen_force);
@@ -197,13 +217,24 @@ void RobotModel::inverseDynamics(const RobotState& s, const VecV& vdot, VecV& ge
 void RobotModel::biasForces(const RobotState& s, VecV& c) const { inverseDynamics(s, VecV::Zero(), c); }
 
 void RobotModel::massMatrix(const RobotState& s, MatV& H) const {
+  if (legs_uniform_) {
+    const LaneTrig t(*this, s);
+    crbaLegs(*this, t.E, H);
+    return;
+  }
   AxisRotation E[kNumLinks];
   jointRotations(*this, s, E);
   crba(*this, E, H);
 }
 
 void RobotModel::massMatrixAndBias(const RobotState& s, MatV& H, VecV& c) const {
-  AxisRotation E[kNumLinks];  // one cos/sin per joint for both
+  if (legs_uniform_) {  // one cos/sin per joint for both
+    const LaneTrig t(*this, s);
+    crbaLegs(*this, t.E, H);
+    rneaLegs(*this, s, t.E, VecV::Zero(), c);
+    return;
+  }
+  AxisRotation E[kNumLinks];
   jointRotations(*this, s, E);
   crba(*this, E, H);
   rnea(*this, s, E, VecV::Zero(), c);

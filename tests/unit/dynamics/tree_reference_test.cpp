@@ -93,6 +93,7 @@ double relDiff(const dyn::VecV& a, const dyn::VecV& b) {
 
 TEST(TreeReference, MassMatrixEqualsTextbookCrba) {
   const dyn::RobotModel m;
+  ASSERT_TRUE(m.legsUniform());  // so the four-legs-at-once CRBA/RNEA are the ones tested here
   std::mt19937 rng(51);
   double worst = 0.0;
   for (int trial = 0; trial < 300; ++trial) {
