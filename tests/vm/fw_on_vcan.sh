@@ -13,15 +13,18 @@
 # the firmware exits 0, never entered the safe state, ends in run mode with
 # one jump started and landed;
 # its candump-format log has, on each motor bus vcan0..3, exactly 3 commands
-# per tick + 3 enter-motor-mode frames sent and 3 replies per tick received,
-# and on vcan4 the IMU's 3 frames per tick (all but the last tick's).
+# per tick + 3 enter-motor-mode frames sent, and every reply (3 per bus per
+# tick) and IMU frame (3 per tick on vcan4) received but those still in
+# flight when the firmware stopped (the last tick's, and L more sets if the
+# emulator ended L <= 5 ticks behind; same L on every bus).
 # Reported, not asserted: reply gaps (ticks on which a reply came a tick
 # late, when the VM stalled for longer than a wall tick) and stage overruns.
 # Not part of "make test" (a few minutes: static build + TCG). From the repository root:
 #
-#   bash tests/vm/fw_on_vcan.sh [--help] [--ticks N] [--tick-us US]
+#   bash tests/vm/fw_on_vcan.sh [--help] [--ticks N] [--tick-us US] [--check-only]
 #
-# --ticks N (default 4000) firmware ticks; --tick-us US (default 20000) its wall tick.
+# --ticks N (default 4000) firmware ticks; --tick-us US (default 20000) its wall tick;
+# --check-only: no build, no VM: the checks on the last run's build/vm-fw/vm.log.
 # The two binaries are built static for a generic x86-64 CPU (TCG has no
 # AVX-512) into build/vm-fw/. The firmware runs with --no-rt in the VM (TCG
 # timing is not the robot's; real-time figures come from the host, see
@@ -30,9 +33,11 @@
 set -u
 ticks=4000
 tick_us=20000
+check_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
-    --help|-h) sed -n 2,29p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --check-only) check_only=1; shift ;;
+    --help|-h) sed -n 2,30p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --ticks) ticks=${2:-}; shift 2 || true ;;
     --tick-us) tick_us=${2:-}; shift 2 || true ;;
     *) echo "fw_on_vcan.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
@@ -42,9 +47,10 @@ done
 [[ "$tick_us" =~ ^[0-9]+$ ]] && [ "$tick_us" -ge 1000 ] || { echo "fw_on_vcan.sh: --tick-us takes a whole number >= 1000" >&2; exit 2; }
 cd "$(dirname "$0")/../.." || exit 2
 . tests/vm/vm_lib.sh
+w=build/vm-fw
+if [ $check_only -eq 0 ]; then  # (build + boot; not indented: most of the script)
 vm_need_tools
 vm_fetch_kernel build/vm-can   # kernel cache shared with tests/unit/can_bus/run_in_vm.sh
-w=build/vm-fw
 mkdir -p "$w/obj"
 t_start=$(date +%s)
 
@@ -104,10 +110,12 @@ INIT
 chmod +x "$r/init"
 vm_pack "$r" "$w/initrd.gz" || { echo "initramfs packing failed"; exit 1; }
 vm_boot "$w/initrd.gz" "$w/vm.log" 900
-log=$(cat "$w/vm.log")
-grep -E 'omnileap|VMRESULT|VMLOG|warning' <<<"$log" | grep -v '^\s*$'
 t_end=$(date +%s)
 echo "fw_on_vcan: static build $((t_built - t_start)) s, VM $((t_end - t_built)) s (boot + run, TCG)"
+fi
+[ -f "$w/vm.log" ] || { echo "FAIL: no $w/vm.log (run without --check-only first)"; exit 1; }
+log=$(cat "$w/vm.log")
+grep -E 'omnileap|VMRESULT|VMLOG|warning' <<<"$log" | grep -v '^\s*$'
 
 fail() { echo "FAIL: $*; log: $w/vm.log"; exit 1; }
 grep -qE '^VMRESULT fw 0 ' <<<"$log" || fail "omnileap-fw in the VM did not exit 0"
@@ -119,12 +127,22 @@ grep -q "^omnileap-fw: wall tick $tick_us us" <<<"$log" || fail "the firmware di
 grep -qE "^omnileap-robot-emu: [0-9]+ ticks, 12 of 12 motors in motor mode.*lockstep" <<<"$log" || fail "robot emulator summary (lockstep, 12 motors)"
 grep -q '^VMLOG badlines 0$' <<<"$log" || fail "CAN log not in candump format"
 # Lockstep: every tick one command per motor (3 per bus) after one enter
-# frame per motor; every command answered and read by the next tick (the
-# last tick's replies come after the run); the IMU's 3 frames per model tick.
+# frame per motor, all sent. Every command is answered (3 replies per bus
+# per model tick) and every reply and IMU frame is received, except those
+# still in flight when the firmware stopped: the last tick's (sent after its
+# last can_rx) and, when the emulator ended L ticks behind, L more sets per
+# bus. L is the same on every bus and at most 5 (more would have tripped the
+# 5-tick reply watchdog).
+r0=$(sed -n 's/^VMLOG vcan0 T [0-9]* R \([0-9]*\) .*/\1/p' <<<"$log")
+[ -n "$r0" ] || fail "no frame counts for vcan0"
+lag=$(( (3 * ticks - r0) / 3 ))
+[ $(( (3 * ticks - r0) % 3 )) -eq 0 ] && [ "$lag" -ge 0 ] && [ "$lag" -le 5 ] \
+  || fail "vcan0 received $r0 replies, not 3 x ($ticks - L) with 0 <= L <= 5"
 for i in 0 1 2 3; do
-  want="VMLOG vcan$i T $((3 * ticks + 3)) R $((3 * ticks)) enter 3"
+  want="VMLOG vcan$i T $((3 * ticks + 3)) R $((3 * (ticks - lag))) enter 3"
   grep -qx "$want" <<<"$log" || fail "vcan$i: expected '$want', got '$(grep "^VMLOG vcan$i " <<<"$log")'"
 done
-want="VMLOG vcan4 T 0 R $((3 * (ticks - 1))) enter 0"
+want="VMLOG vcan4 T 0 R $((3 * (ticks - 1 - lag))) enter 0"
 grep -qx "$want" <<<"$log" || fail "vcan4 (IMU): expected '$want', got '$(grep '^VMLOG vcan4 ' <<<"$log")'"
-echo "fw_on_vcan: ok: omnileap-fw ran start-up, stand and one jump on vcan0..4 in the VM (kernel $VM_KVER, $ticks ticks at $tick_us us); log: $w/vm.log"
+echo "fw_on_vcan: frames: vcan0..3 T $((3 * ticks + 3)) R $((3 * (ticks - lag))) each, vcan4 R $((3 * (ticks - 1 - lag))); nothing lost (emulator $lag tick(s) behind at the end)"
+echo "fw_on_vcan: ok: omnileap-fw ran start-up, stand and one jump on vcan0..4 in the VM (kernel ${VM_KVER:-of the last run}, $ticks ticks at $tick_us us); log: $w/vm.log"
