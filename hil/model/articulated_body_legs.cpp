@@ -16,43 +16,8 @@ namespace omnileap::hil {
 
 namespace {
 
-using L = LegLanes;
-
-struct V3 {  // a 3-vector per lane
-  L x[3];
-  L& operator[](int i) { return x[i]; }
-  const L& operator[](int i) const { return x[i]; }
-};
-inline V3 operator+(const V3& a, const V3& b) { return {{a[0] + b[0], a[1] + b[1], a[2] + b[2]}}; }
-inline V3 operator-(const V3& a, const V3& b) { return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; }
-inline V3 operator*(const L& s, const V3& a) { return {{s * a[0], s * a[1], s * a[2]}}; }
-inline V3 operator*(double s, const V3& a) { return {{s * a[0], s * a[1], s * a[2]}}; }
-inline V3& operator+=(V3& a, const V3& b) {
-  for (int i = 0; i < 3; ++i) a[i] += b[i];
-  return a;
-}
-inline V3& operator-=(V3& a, const V3& b) {
-  for (int i = 0; i < 3; ++i) a[i] -= b[i];
-  return a;
-}
-inline V3 cross(const V3& a, const V3& b) {
-  return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
-}
-inline L dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline V3 broadcast(const Vec3& x) { return {{L::Constant(x[0]), L::Constant(x[1]), L::Constant(x[2])}}; }
-inline void setZero(V3& a) {
-  for (auto& x : a.x) x.setZero();
-}
-
-struct Mo {  // [w; v] (motion) or [n; f] (force) per lane
-  V3 w, v;
-};
-
-struct S6 {  // symmetric 3x3 per lane: 00 11 22 01 02 12
-  L d[6];
-  L& at(int i, int l) { return d[aba::Sym3::index(i, l)]; }
-  const L& at(int i, int l) const { return d[aba::Sym3::index(i, l)]; }
-};
+using namespace dyn::lanes;
+using dyn::LegLevelModel;
 
 struct Art {  // articulated inertia [A B; B^T D] per lane
   S6 A, D;
@@ -65,62 +30,18 @@ struct Art {  // articulated inertia [A B; B^T D] per lane
   }
 };
 
-struct Rot {  // E = Rot(AX, th)^T, th = -axis_sign q
-  L c, s;
-};
-
+// I m for an m without AX components (c = v x vJ): 4 of the 6 columns.
 template <int AX>
-struct Ax {
-  static constexpr int J = (AX + 1) % 3, K = (AX + 2) % 3;
-
-  static V3 toChild(const Rot& e, const V3& x) {
-    V3 y;
-    y[AX] = x[AX];
-    y[J] = e.c * x[J] - e.s * x[K];
-    y[K] = e.s * x[J] + e.c * x[K];
-    return y;
+Mo mulNoAxis(const Art& I, const Mo& m) {
+  constexpr int J = Ax<AX>::J, K = Ax<AX>::K;
+  const L &wj = m.w[J], &wk = m.w[K], &vj = m.v[J], &vk = m.v[K];
+  Mo r;
+  for (int i = 0; i < 3; ++i) {
+    r.w[i] = I.A.at(i, J) * wj + I.A.at(i, K) * wk + I.B[i][J] * vj + I.B[i][K] * vk;
+    r.v[i] = I.B[J][i] * wj + I.B[K][i] * wk + I.D.at(i, J) * vj + I.D.at(i, K) * vk;
   }
-  static V3 toParent(const Rot& e, const V3& x) {
-    V3 y;
-    y[AX] = x[AX];
-    y[J] = e.c * x[J] + e.s * x[K];
-    y[K] = -e.s * x[J] + e.c * x[K];
-    return y;
-  }
-  static void congruenceGeneral(const Rot& e, const L (&M)[3][3], L (&O)[3][3]) {
-    for (int col = 0; col < 3; ++col) {
-      O[AX][col] = M[AX][col];
-      O[J][col] = e.c * M[J][col] + e.s * M[K][col];
-      O[K][col] = -e.s * M[J][col] + e.c * M[K][col];
-    }
-    for (int row = 0; row < 3; ++row) {
-      const L a = O[row][J], b = O[row][K];
-      O[row][J] = e.c * a + e.s * b;
-      O[row][K] = -e.s * a + e.c * b;
-    }
-  }
-  static void congruenceSymmetric(const Rot& e, const S6& M, S6& O) {
-    const L cc = e.c * e.c, ss = e.s * e.s, cs = e.c * e.s;
-    const L &mjj = M.at(J, J), &mkk = M.at(K, K), &mjk = M.at(J, K);
-    const L &maj = M.at(AX, J), &mak = M.at(AX, K);
-    O.at(AX, AX) = M.at(AX, AX);
-    O.at(AX, J) = e.c * maj + e.s * mak;
-    O.at(AX, K) = -e.s * maj + e.c * mak;
-    O.at(J, J) = cc * mjj + 2.0 * cs * mjk + ss * mkk;
-    O.at(K, K) = ss * mjj - 2.0 * cs * mjk + cc * mkk;
-    O.at(J, K) = cs * (mkk - mjj) + (cc - ss) * mjk;
-  }
-  // I m for an m without AX components (c = v x vJ): 4 of the 6 columns.
-  static Mo mulNoAxis(const Art& I, const Mo& m) {
-    const L &wj = m.w[J], &wk = m.w[K], &vj = m.v[J], &vk = m.v[K];
-    Mo r;
-    for (int i = 0; i < 3; ++i) {
-      r.w[i] = I.A.at(i, J) * wj + I.A.at(i, K) * wk + I.B[i][J] * vj + I.B[i][K] * vk;
-      r.v[i] = I.B[J][i] * wj + I.B[K][i] * wk + I.D.at(i, J) * vj + I.D.at(i, K) * vk;
-    }
-    return r;
-  }
-};
+  return r;
+}
 
 // parent += X^T I X (the closed form of articulated_body.cpp's addToParent).
 template <int AX>
@@ -169,8 +90,6 @@ struct Level {
   L Dinv, u;
 };
 
-V3 lanesOf(const LegLanes (&x)[3]) { return {{x[0], x[1], x[2]}}; }
-
 // Pass 1: velocity, c = v x vJ, rigid inertia and bias force of a level.
 template <int AX>
 void forwardVelocity(const LegLevelModel& lm, const L& qd, const Mo& vp, Level& w) {
@@ -218,7 +137,7 @@ void backwardInertia(const LegLevelModel& lm, const L& tau, Level& w, Art& IAp, 
   I.D.d[3] -= Wb[0] * Ub[1], I.D.d[4] -= Wb[0] * Ub[2], I.D.d[5] -= Wb[1] * Ub[2];
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 3; ++k) I.B[i][k] -= Wa[i] * Ub[k];
-  Mo pa = X::mulNoAxis(I, w.c);
+  Mo pa = mulNoAxis<AX>(I, w.c);
   const L du = w.Dinv * w.u;
   pa.w += w.pA.w + du * w.U.w;
   pa.v += w.pA.v + du * w.U.v;
@@ -241,58 +160,29 @@ L forwardAcceleration(const LegLevelModel& lm, const Mo& ap, const Level& w, Mo&
   return qdd;
 }
 
-// Joint k of every leg as lanes: x[k], x[3 + k], x[6 + k], x[9 + k].
-L gatherLevel(const double* x, int k) { return L(x[k], x[3 + k], x[6 + k], x[9 + k]); }
-
-double laneSum(const L& x) { return (x[0] + x[1]) + (x[2] + x[3]); }
-
 }  // namespace
 
-LegBatchAba::LegBatchAba(const dyn::RobotModel& m) {
-  usable_ = true;
-  for (int lv = 0; lv < 3; ++lv) {
-    LegLevelModel& lm = level_[lv];
-    lm.axis = m.link(lv).axis_index;
-    lm.sign = m.link(lv).axis_sign;
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      const dyn::LinkModel& l = m.link(3 * leg + lv);
-      const int parent = lv == 0 ? -1 : 3 * leg + lv - 1;
-      if (l.parent != parent || l.axis_index != lm.axis || l.axis_sign != lm.sign) usable_ = false;
-      const Mat3& Ib = l.inertia.Ibar;
-      for (int i = 0; i < 3; ++i) {
-        lm.r[i][leg] = l.joint_location[i];
-        lm.h[i][leg] = l.inertia.h[i];
-        foot_[i][leg] = m.footOffset(leg)[i];
-      }
-      lm.m[leg] = l.inertia.m;
-      lm.I[0][leg] = Ib(0, 0), lm.I[1][leg] = Ib(1, 1), lm.I[2][leg] = Ib(2, 2);
-      lm.I[3][leg] = Ib(0, 1), lm.I[4][leg] = Ib(0, 2), lm.I[5][leg] = Ib(1, 2);
-      lm.armature[leg] = l.armature;
-    }
-  }
+LegBatchAba::LegBatchAba(const dyn::RobotModel& m) : usable_(m.legsUniform()) {
+  for (int i = 0; i < 3; ++i)
+    for (int leg = 0; leg < kNumLegs; ++leg) foot_[i][leg] = m.footOffset(leg)[i];
 }
 
 void LegBatchAba::forwardDynamics(const dyn::RobotModel& m, const dyn::RobotState& s, const JointTrig& trig,
                                   const Vec12& tau, const Vec3 foot_force_world[4], dyn::VecV& vdot) const {
+  using dyn::gatherLevel;
   Level w[3];
   for (int lv = 0; lv < 3; ++lv) {
     // th = -axis_sign q: cos th = cos q, sin th = -axis_sign sin q.
-    w[lv].e = {gatherLevel(trig.c, lv), -level_[lv].sign * gatherLevel(trig.s, lv)};
+    w[lv].e = {gatherLevel(trig.c, lv), -m.legLevel(lv).sign * gatherLevel(trig.s, lv)};
   }
   const aba::Motion v0{s.omega_body, s.v_body};
   const Mo v0l{broadcast(v0.w), broadcast(v0.v)};
-#define OMNILEAP_AXIS_DISPATCH(ax, call) \
-  switch (ax) {                          \
-    case 0: call(0); break;              \
-    case 1: call(1); break;              \
-    default: call(2); break;             \
-  }
 
   for (int lv = 0; lv < 3; ++lv) {
     const L qd = gatherLevel(s.qd.data(), lv);
     const Mo& vp = lv == 0 ? v0l : w[lv - 1].v;
-#define OMNILEAP_CALL(AX) forwardVelocity<AX>(level_[lv], qd, vp, w[lv])
-    OMNILEAP_AXIS_DISPATCH(level_[lv].axis, OMNILEAP_CALL)
+#define OMNILEAP_CALL(AX) forwardVelocity<AX>(m.legLevel(lv), qd, vp, w[lv])
+    OMNILEAP_LANE_AXIS_DISPATCH(m.legLevel(lv).axis, OMNILEAP_CALL)
 #undef OMNILEAP_CALL
   }
   if (foot_force_world != nullptr) {
@@ -305,7 +195,7 @@ void LegBatchAba::forwardDynamics(const dyn::RobotModel& m, const dyn::RobotStat
     for (int i = 0; i < 3; ++i) f[i] = Rt(i, 0) * fw[0] + Rt(i, 1) * fw[1] + Rt(i, 2) * fw[2];
     for (int lv = 0; lv < 3; ++lv) {
 #define OMNILEAP_CALL(AX) f = Ax<AX>::toChild(w[lv].e, f)
-      OMNILEAP_AXIS_DISPATCH(level_[lv].axis, OMNILEAP_CALL)
+      OMNILEAP_LANE_AXIS_DISPATCH(m.legLevel(lv).axis, OMNILEAP_CALL)
 #undef OMNILEAP_CALL
     }
     w[2].pA.w -= cross(lanesOf(foot_), f);
@@ -321,8 +211,8 @@ void LegBatchAba::forwardDynamics(const dyn::RobotModel& m, const dyn::RobotStat
     const L t = gatherLevel(tau.data(), lv);
     Art& IAp = lv == 0 ? IAc : w[lv - 1].IA;
     Mo& pAp = lv == 0 ? pAc : w[lv - 1].pA;
-#define OMNILEAP_CALL(AX) backwardInertia<AX>(level_[lv], t, w[lv], IAp, pAp)
-    OMNILEAP_AXIS_DISPATCH(level_[lv].axis, OMNILEAP_CALL)
+#define OMNILEAP_CALL(AX) backwardInertia<AX>(m.legLevel(lv), t, w[lv], IAp, pAp)
+    OMNILEAP_LANE_AXIS_DISPATCH(m.legLevel(lv).axis, OMNILEAP_CALL)
 #undef OMNILEAP_CALL
   }
   aba::ArtInertia IA0;
@@ -345,12 +235,11 @@ void LegBatchAba::forwardDynamics(const dyn::RobotModel& m, const dyn::RobotStat
   for (int lv = 0; lv < 3; ++lv) {
     const Mo& ap = lv == 0 ? a0l : a[lv - 1];
     L qdd;
-#define OMNILEAP_CALL(AX) qdd = forwardAcceleration<AX>(level_[lv], ap, w[lv], a[lv])
-    OMNILEAP_AXIS_DISPATCH(level_[lv].axis, OMNILEAP_CALL)
+#define OMNILEAP_CALL(AX) qdd = forwardAcceleration<AX>(m.legLevel(lv), ap, w[lv], a[lv])
+    OMNILEAP_LANE_AXIS_DISPATCH(m.legLevel(lv).axis, OMNILEAP_CALL)
 #undef OMNILEAP_CALL
     for (int leg = 0; leg < kNumLegs; ++leg) vdot[6 + 3 * leg + lv] = qdd[leg];
   }
-#undef OMNILEAP_AXIS_DISPATCH
   vdot.head<6>() = a0v - m.gravityBaseAcceleration(s);
 }
 

@@ -4,7 +4,9 @@
 // level (all abads, all hips, all knees) is kept as a structure of arrays
 // with one SIMD lane per leg and each level costs about what one link did.
 // Results equal the link-by-link algorithm (articulated_body.hpp,
-// forwardDynamicsPerLink) to rounding (test: 1e-12 relative).
+// forwardDynamicsPerLink) to rounding (test: 1e-12 relative). The lane
+// types and the per-level constants are control/dynamics' (leg_lanes.hpp,
+// RobotModel::legLevel), shared with its lane CRBA/RNEA.
 #pragma once
 
 #include "control/dynamics/robot_model.hpp"
@@ -13,17 +15,7 @@ namespace omnileap::hil {
 
 struct JointTrig;
 
-using LegLanes = Eigen::Array<double, 4, 1>;  // lane i = leg i (FR, FL, RR, RL)
-
-// The constants of one tree level (0 abad, 1 hip, 2 knee) of the four legs.
-struct LegLevelModel {
-  int axis = 0;        // joint axis index in the link frame (same for every leg)
-  double sign = 1.0;   // joint axis sign (same for every leg)
-  LegLanes r[3];       // joint location in the parent frame
-  LegLanes m, h[3];    // link mass and first moment m c (link frame)
-  LegLanes I[6];       // rotational inertia about the link origin: 00 11 22 01 02 12
-  LegLanes armature;   // reflected rotor inertia
-};
+using dyn::LegLanes;
 
 class LegBatchAba {
  public:
@@ -38,8 +30,7 @@ class LegBatchAba {
                        const Vec3 foot_force_world[4], dyn::VecV& vdot) const;
 
  private:
-  LegLevelModel level_[3];
-  LegLanes foot_[3];  // foot point in the knee-link frame
+  LegLanes foot_[3];  // foot point in the knee-link frame (the level constants are the model's)
   bool usable_ = false;
 };
 

@@ -159,13 +159,18 @@ TEST(AbaReference, FourLegLanesEqualLinkByLinkAndTextbook) {
   std::printf("  four-leg lanes vs link-by-link ABA worst relative difference: %.3g\n", worst);
 }
 
-// A tree whose legs differ (one knee about x instead of y) is refused.
-TEST(AbaReference, LaneAbaRefusesLegsOfDifferentTopology) {
+// The lane algorithms' topology check: this robot's legs share one
+// topology; a tree whose legs differ (one knee about x instead of y) is
+// refused, so the model would run link by link.
+TEST(AbaReference, LaneTopologyCheckRefusesLegsThatDiffer) {
   dyn::RobotModel m;
-  hil::LegBatchAba ok(m);
-  EXPECT_TRUE(ok.usable());
-  // RobotModel has no public setter for a link: a const_cast on a copy is
-  // the test's way to make a leg different.
+  EXPECT_TRUE(m.legsUniform());
+  EXPECT_TRUE(hil::LegBatchAba(m).usable());
+  dyn::LegLevelModel levels[3];
+  dyn::LegLanes foot[3];
+  EXPECT_TRUE(dyn::buildLegLevels(m, levels, foot));
+  // RobotModel has no public setter for a link: a const_cast on a
+  // non-const model is the test's way to make one leg different.
   const_cast<dyn::LinkModel&>(m.link(dyn::kneeLink(2))).axis_index = 0;
-  EXPECT_FALSE(hil::LegBatchAba(m).usable());
+  EXPECT_FALSE(dyn::buildLegLevels(m, levels, foot));
 }
