@@ -34,6 +34,11 @@ namespace {
 constexpr int kN = 12, kM = 20;
 constexpr size_t kFields = kN * kN + kN + kM * kN + 2 * kM;
 
+// True when every instance's H is exactly symmetric (checked at load):
+// then its row-major array is also its column-major one, and the conversion
+// copies it as it is instead of transposing (any column-major solver could).
+bool g_h_symmetric = true;
+
 // Instances as the file holds them: H, g, A, lb, ub back to back, row major.
 std::vector<std::vector<double>> load(const char* path, size_t max_lines) {
   std::vector<std::vector<double>> out;
@@ -49,6 +54,8 @@ std::vector<std::vector<double>> load(const char* path, size_t max_lines) {
       std::fprintf(stderr, "%s:%zu: %s\n", path, ln, err.empty() ? "not a 12x20 problem" : err.c_str());
       std::exit(2);
     }
+    for (int r = 0; r < kN; ++r)
+      for (int c = 0; c < r; ++c) g_h_symmetric = g_h_symmetric && q.H[size_t(kN * r + c)] == q.H[size_t(kN * c + r)];
     std::vector<double> v;
     v.reserve(kFields);
     for (auto* part : {&q.H, &q.g, &q.A, &q.lb, &q.ub}) v.insert(v.end(), part->begin(), part->end());
@@ -59,7 +66,8 @@ std::vector<std::vector<double>> load(const char* path, size_t max_lines) {
 
 // The conversion the timed stage includes.
 inline void convert(const double* d, Problem& p) {
-  p.H = Eigen::Map<const Eigen::Matrix<double, kN, kN, Eigen::RowMajor>>(d);
+  if (g_h_symmetric) p.H = Eigen::Map<const Eigen::Matrix<double, kN, kN>>(d);
+  else p.H = Eigen::Map<const Eigen::Matrix<double, kN, kN, Eigen::RowMajor>>(d);
   p.g = Eigen::Map<const Eigen::Matrix<double, kN, 1>>(d + kN * kN);
   p.A = Eigen::Map<const Eigen::Matrix<double, kM, kN, Eigen::RowMajor>>(d + kN * kN + kN);
   p.lb = Eigen::Map<const Eigen::Matrix<double, kM, 1>>(d + kN * kN + kN + kM * kN);
@@ -113,7 +121,8 @@ int main(int argc, char** argv) {
   }
   if (run.handleInstrModes()) return 0;
 
-  std::printf("qp bench: %zu instances from %s\n", iid.size(), iid_path);
+  std::printf("qp bench: %zu instances from %s (H %s)\n", iid.size(), iid_path,
+              g_h_symmetric ? "exactly symmetric: copied as it is" : "not exactly symmetric: transposed");
   // Correctness over the whole file first (statuses, iterations, reference).
   size_t not_optimal = 0;
   int max_iter = 0;

@@ -15,6 +15,12 @@
 //   planner_plus_vmc_untracked  the same, but the body at an unrelated
 //                     random state (tens of cm off the sample): demands far
 //                     beyond friction, the solver's hard case
+//   vmc_qp_push_cold / vmc_qp_push_warm  the VMC's QPs along whole pushes
+//                     (40 planned pushes, every 1 ms tick from t = 0 to take-off,
+//                     the body off the sample by a fixed tracking error), solved
+//                     cold, and warm-started from the previous tick's answer
+//                     (qp::DenseQpSolver::solve(p, guess, s)): what a warm start
+//                     inside the VMC would give (the VMC itself solves cold)
 // vmc_tick and planner_plus_vmc are registered for callgrind counts.
 #include <cstdio>
 #include <random>
@@ -187,6 +193,51 @@ int main(int argc, char** argv) {
     run.record("planner_plus_vmc_worst_input", bench::timeEach(10000, [&](size_t) { plan_and_tick(worst); }));
   }
   iterationStats("planner_plus_vmc_untracked", plan_and_tick_untracked);
+  {
+    // The QPs of consecutive ticks of whole pushes, then cold vs warm solves.
+    std::vector<vmc::GrfQpProblem> push;
+    vmc::VirtualModelController pv;
+    for (size_t k = 0; k < 40 && k < n; ++k) {
+      plan::plan(req[k], config::kPlanner, traj);
+      pv.reset();
+      for (double t = 0; t <= traj.times.T[3]; t += 1e-3) {
+        plan::evaluate(traj, t, sample);
+        tracked = in[k];
+        tracked.ref.p = sample.p;
+        tracked.ref.v = sample.v;
+        tracked.ref.a = sample.a;
+        tracked.body.p = sample.p + (in[k].body.p - in[k].ref.p);
+        tracked.body.v = sample.v + (in[k].body.v - in[k].ref.v);
+        if (pv.compute(tracked, out) != vmc::VmcStatus::kBadInput) push.push_back(pv.lastProblem());
+      }
+    }
+    vmc::GrfQpSolution sc, sw;
+    double max_df = 0, it_c = 0, it_w = 0;
+    size_t kept = 0;
+    for (const auto& pr : push) {
+      solver.solve(pr, sc);
+      solver.solve(pr, sw, sw);
+      kept += solver.lastWarmStartUsed();
+      it_c += sc.iterations;
+      it_w += sw.iterations;
+      max_df = std::max(max_df, (sc.x - sw.x).cwiseAbs().maxCoeff());
+    }
+    const double np = double(push.size());
+    std::printf("push QPs (%zu ticks): cold mean %.2f / warm mean %.2f iterations, guess kept %.1f %%, max |f_warm - f_cold| %.2e N\n",
+                push.size(), it_c / np, it_w / np, 100.0 * double(kept) / np, max_df);
+    run.recordValue("vmc_qp_push_mean_iterations_cold", it_c / np);
+    run.recordValue("vmc_qp_push_mean_iterations_warm", it_w / np);
+    run.recordValue("vmc_qp_push_warm_max_force_diff_N", max_df);
+    run.record("vmc_qp_push_cold", bench::timeEach(push.size(), [&](size_t i) {
+      solver.solve(push[i], sc);
+      bench::doNotOptimize(sc.x);
+    }));
+    sw = vmc::GrfQpSolution();
+    run.record("vmc_qp_push_warm", bench::timeEach(push.size(), [&](size_t i) {
+      solver.solve(push[i], sw, sw);
+      bench::doNotOptimize(sw.x);
+    }));
+  }
   run.recordValue("vmc_qp_fallback_fraction", double(fallback) / double(n));
   run.recordValue("vmc_qp_mean_iterations", iters / double(n));
   return 0;
