@@ -5,9 +5,9 @@
 // Goldfarb-Idnani dual active-set method (the method of QuadProg++ /
 // eiquadprog), written for fixed sizes: no heap, no exceptions, bounded
 // iterations. A two-sided row is one row whose active side carries a sign
-// (never two one-sided rows), rows lb == ub are equalities, and the sparsity
-// of each row is found once per solve so the products with a row cost only
-// its nonzeros. See control/qp/README.md for the method and its figures.
+// (never two one-sided rows), rows lb == ub are equalities; an optional warm
+// start takes the previous answer's active set. See control/qp/README.md for
+// the method and its figures.
 #pragma once
 
 #include <Eigen/Core>
