@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
 
   Recorder rec;
   rec.app = app.get();
-  rec.emu = rig ? rig->emu.get() : nullptr;
+  rec.emu = rig ? &rig->emu : nullptr;
   rec.clock = clock;
   rec.program_size = program.size;
   rec.stop = &g_stop;

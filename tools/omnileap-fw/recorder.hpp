@@ -14,9 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "drivers/can/inproc_bus.hpp"
 #include "firmware/app/firmware_app.hpp"
-#include "hil/emulator/actuator_emulator.hpp"
+#include "hil/emulator/inproc_robot.hpp"
 #include "platform/clock.hpp"
 #include "platform/rt_throttle.hpp"
 #include "timing_report.hpp"
@@ -24,22 +23,7 @@
 namespace omnileap::fwtool {
 
 // The built-in model on the far ends of five in-process links.
-struct SimRig {
-  can::InProcLink link[fw::kIoBuses] = {can::InProcLink("sim0"), can::InProcLink("sim1"), can::InProcLink("sim2"),
-                                        can::InProcLink("sim3"), can::InProcLink("sim4")};
-  can::CanBus* fw_side[fw::kIoBuses];
-  can::CanBus* model_side[hil::kEmuBuses];
-  hil::RobotSimulator sim;
-  std::unique_ptr<hil::ActuatorEmulator> emu;
-  SimRig() {
-    for (int b = 0; b < fw::kIoBuses; ++b) {
-      fw_side[b] = &link[b].a();
-      model_side[b] = &link[b].b();
-    }
-    sim.resetStanding();
-    emu = std::make_unique<hil::ActuatorEmulator>(sim, model_side);
-  }
-};
+using SimRig = hil::InProcRobot;
 
 // After every tick: record the stage costs of this tick, then step the model.
 struct Recorder {

@@ -23,9 +23,8 @@
 #include <vector>
 
 #include "tests/bench/common/bench_harness.hpp"
-#include "drivers/can/inproc_bus.hpp"
 #include "firmware/app/firmware_app.hpp"
-#include "hil/emulator/actuator_emulator.hpp"
+#include "hil/emulator/inproc_robot.hpp"
 #include "platform/clock.hpp"
 
 using namespace omnileap;
@@ -33,11 +32,7 @@ using namespace omnileap;
 namespace {
 
 struct Rig {
-  can::InProcLink l0{"sim0"}, l1{"sim1"}, l2{"sim2"}, l3{"sim3"}, l4{"sim4"};
-  can::CanBus* fw_side[fw::kIoBuses] = {&l0.a(), &l1.a(), &l2.a(), &l3.a(), &l4.a()};
-  can::CanBus* model_side[hil::kEmuBuses] = {&l0.b(), &l1.b(), &l2.b(), &l3.b(), &l4.b()};
-  hil::RobotSimulator sim;
-  hil::ActuatorEmulator emu{sim, model_side};
+  hil::InProcRobot robot;  // the model behind the emulated boards, standing
   platform::MonotonicClock clock;
 };
 
@@ -81,8 +76,8 @@ class SteppingClock final : public platform::Clock {
 int perTickInstr(const char* path, long ticks) {
   static Rig rig;
   static SteppingClock clock;
-  rig.sim.resetStanding();
-  static fw::FirmwareApp app(rig.fw_side, clock, eightDirections());
+  rig.robot.sim.resetStanding();
+  static fw::FirmwareApp app(rig.robot.fw_side, clock, eightDirections());
   FILE* f = std::fopen(path, "w");
   if (!f) { std::perror(path); return 2; }
   std::fprintf(f, "# tick activity (one line per callgrind dump, same order)\n");
@@ -94,7 +89,7 @@ int perTickInstr(const char* path, long ticks) {
     CALLGRIND_TOGGLE_COLLECT;
     CALLGRIND_DUMP_STATS;
     std::fprintf(f, "%ld %s\n", i, what);
-    rig.emu.tick(1e-3);
+    rig.robot.emu.tick(1e-3);
   }
   std::fclose(f);
   if (app.restarts() != 0 || app.mode() != fw::AppMode::kRun) {
@@ -124,8 +119,8 @@ int main(int argc, char** argv) {
   bench::Runner run("firmware", argc, argv);
   if (run.handleInstrModes()) return 0;
   static Rig rig;
-  rig.sim.resetStanding();
-  static fw::FirmwareApp app(rig.fw_side, rig.clock, eightDirections());
+  rig.robot.sim.resetStanding();
+  static fw::FirmwareApp app(rig.robot.fw_side, rig.clock, eightDirections());
   const size_t n = run.count(60000);
   std::vector<double> all;
   std::map<std::string, std::vector<double>> by_phase;
@@ -139,7 +134,7 @@ int main(int argc, char** argv) {
     const int64_t b = bench::nowNs();
     all.push_back(double(b - a));
     by_phase[what].push_back(double(b - a));
-    rig.emu.tick(1e-3);
+    rig.robot.emu.tick(1e-3);
   }
   run.record("firmware_tick", bench::summarize(all));
   // Per phase, so that the per-tick instruction counts (all phases) can be

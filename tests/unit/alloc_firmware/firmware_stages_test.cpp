@@ -9,10 +9,9 @@
 
 #include <cstring>
 
-#include "drivers/can/inproc_bus.hpp"
 #include "firmware/app/firmware_app.hpp"
 #include "firmware/app/run_loop.hpp"
-#include "hil/emulator/actuator_emulator.hpp"
+#include "hil/emulator/inproc_robot.hpp"
 #include "platform/clock.hpp"
 
 using namespace omnileap;
@@ -20,25 +19,21 @@ using namespace omnileap;
 namespace {
 
 struct Rig {
-  can::InProcLink l0{"sim0"}, l1{"sim1"}, l2{"sim2"}, l3{"sim3"}, l4{"sim4"};
-  can::CanBus* fw_side[fw::kIoBuses] = {&l0.a(), &l1.a(), &l2.a(), &l3.a(), &l4.a()};
-  can::CanBus* model_side[hil::kEmuBuses] = {&l0.b(), &l1.b(), &l2.b(), &l3.b(), &l4.b()};
-  hil::RobotSimulator sim;
-  hil::ActuatorEmulator emu{sim, model_side};
+  hil::InProcRobot robot;  // the model behind the emulated boards, standing
   platform::MonotonicClock clock;  // stage timing only: the controller runs on tick * 1 ms
 };
 
 void step(Rig& rig, fw::FirmwareApp& app, int64_t& ideal) {
   ideal = app.tick(ideal);
-  rig.emu.tick(1e-3);
+  rig.robot.emu.tick(1e-3);
 }
 
 TEST(FirmwareStages, TableOrderIsCanRxEstimatePlanControlSafetyCanTxLogMonitor) {
   static Rig rig;
-  rig.sim.resetStanding();
+  rig.robot.sim.resetStanding();
   fw::AppConfig cfg;
   cfg.startup.hold_ticks = 5;
-  static fw::FirmwareApp app(rig.fw_side, rig.clock, cfg);
+  static fw::FirmwareApp app(rig.robot.fw_side, rig.clock, cfg);
   const char* want[] = {"can_rx", "estimate", "plan", "control", "safety", "can_tx", "log", "monitor"};
   ASSERT_EQ(app.scheduler().stageCount(), 8);
   for (int i = 0; i < 8; ++i) EXPECT_STREQ(app.scheduler().stage(i).name, want[i]) << i;
@@ -48,10 +43,10 @@ TEST(FirmwareStages, TableOrderIsCanRxEstimatePlanControlSafetyCanTxLogMonitor) 
 
 TEST(FirmwareStages, SafeEstimateSkipsPlanButControlStillSendsDamping) {
   static Rig rig;
-  rig.sim.resetStanding();
+  rig.robot.sim.resetStanding();
   fw::AppConfig cfg;
   cfg.startup.hold_ticks = 5;
-  static fw::FirmwareApp app(rig.fw_side, rig.clock, cfg);
+  static fw::FirmwareApp app(rig.robot.fw_side, rig.clock, cfg);
   int64_t ideal = rig.clock.now_ns();
   int n = 0;
   while (app.mode() != fw::AppMode::kRun && n < 5000) {
@@ -71,11 +66,11 @@ TEST(FirmwareStages, SafeEstimateSkipsPlanButControlStillSendsDamping) {
   // The body rolled 90 degrees (the model placed on its side, at rest): the
   // IMU frames stay well-formed, so only the controller's input guard (its
   // tilt check, in the estimate stage) can see it and go SAFE.
-  dyn::RobotState x = rig.sim.truth();
+  dyn::RobotState x = rig.robot.sim.truth();
   x.orientation = Quat(Eigen::AngleAxisd(1.5707963267948966, Vec3::UnitX())) * x.orientation;
   x.omega_body.setZero();
   x.v_body.setZero();
-  rig.sim.reset(x);
+  rig.robot.sim.reset(x);
   int safe_at = -1;
   for (int i = 0; i < 50; ++i) {
     step(rig, app, ideal);
@@ -90,7 +85,7 @@ TEST(FirmwareStages, SafeEstimateSkipsPlanButControlStillSendsDamping) {
   EXPECT_EQ(app.plansSkipped(), 50 - safe_at);
   EXPECT_EQ(app.controller().status().phase, jump::Phase::kSafe);
   // And what the motors got was damping.
-  const ActuatorCommand& c = rig.emu.appliedCommand();
+  const ActuatorCommand& c = rig.robot.emu.appliedCommand();
   for (int j = 0; j < kNumJoints; ++j) {
     EXPECT_EQ(c.joint[j].kp, 0.0) << j;
     // 0 N m goes out as the 12-bit code nearest zero over +-18 N m, which

@@ -13,10 +13,9 @@
 #include <cstdlib>
 #include <new>
 
-#include "drivers/can/inproc_bus.hpp"
 #include "firmware/app/firmware_app.hpp"
 #include "firmware/app/run_loop.hpp"
-#include "hil/emulator/actuator_emulator.hpp"
+#include "hil/emulator/inproc_robot.hpp"
 #include "platform/clock.hpp"
 
 #include "tests/common/counting_allocator.hpp"
@@ -26,11 +25,7 @@ using namespace omnileap;
 namespace {
 
 struct Rig {
-  can::InProcLink l0{"sim0"}, l1{"sim1"}, l2{"sim2"}, l3{"sim3"}, l4{"sim4"};
-  can::CanBus* fw_side[fw::kIoBuses] = {&l0.a(), &l1.a(), &l2.a(), &l3.a(), &l4.a()};
-  can::CanBus* model_side[hil::kEmuBuses] = {&l0.b(), &l1.b(), &l2.b(), &l3.b(), &l4.b()};
-  hil::RobotSimulator sim;
-  hil::ActuatorEmulator emu{sim, model_side};
+  hil::InProcRobot robot;  // the model behind the emulated boards, standing
   platform::MonotonicClock clock;
   fw::LogRings rings;
 };
@@ -43,11 +38,11 @@ struct Hook {
   static void after(void* p) {
     auto* h = static_cast<Hook*>(p);
     if (h->app->supervisor().safe()) {  // a fall: stand the model up, hand over again
-      h->rig->sim.resetStanding();
+      h->rig->robot.sim.resetStanding();
       h->app->restart();
       ++h->restarts;
     }
-    h->rig->emu.tick(1e-3);
+    h->rig->robot.emu.tick(1e-3);
     h->seen[int(h->app->controller().status().phase)] = true;
     // Drain the log rings as the logger thread would (pop never allocates).
     fw::LoggedFrame f;
@@ -74,7 +69,7 @@ TEST(FirmwareAlloc, CountingAllocatorCountsWhenArmed) {
 
 TEST(FirmwareAlloc, TenThousandFirmwareTicksWithJumps) {
   static Rig rig;  // static storage, constructed before counting
-  rig.sim.resetStanding();
+  rig.robot.sim.resetStanding();
   fw::AppConfig cfg;
   char err[128];
   ASSERT_TRUE(fw::parseJumpProgram("0:0.15,180:0.15,0:0.1:20", cfg.program, err, sizeof err)) << err;
@@ -82,7 +77,7 @@ TEST(FirmwareAlloc, TenThousandFirmwareTicksWithJumps) {
   cfg.program.dwell_s = 0.3;
   cfg.rings = &rig.rings;
   cfg.startup.hold_ticks = 5;  // the model starts standing (as omnileap-fw --sim)
-  static fw::FirmwareApp app(rig.fw_side, rig.clock, cfg);
+  static fw::FirmwareApp app(rig.robot.fw_side, rig.clock, cfg);
   Hook hook{&rig, &app};
   fw::LoopHooks hooks;
   hooks.after_tick = &Hook::after;
