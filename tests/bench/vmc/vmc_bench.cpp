@@ -12,6 +12,8 @@
 //                     body off the sample by the same tracking error (p, v)
 //                     as the vmc_tick states: what the push controller sees
 //   planner_plus_vmc_worst_input  the input with the most QP iterations, repeated
+//   planner_plus_vmc_min_of_5  every input five times, the fastest kept: its
+//                     max is the slowest input's own cost, not preemption
 //   planner_plus_vmc_untracked  the same, but the body at an unrelated
 //                     random state (tens of cm off the sample): demands far
 //                     beyond friction, the solver's hard case
@@ -22,6 +24,7 @@
 //                     (qp::DenseQpSolver::solve(p, guess, s)): what a warm start
 //                     inside the VMC would give (the VMC itself solves cold)
 // vmc_tick and planner_plus_vmc are registered for callgrind counts.
+#include <algorithm>
 #include <cstdio>
 #include <random>
 #include <vector>
@@ -191,6 +194,25 @@ int main(int argc, char** argv) {
       }
     }
     run.record("planner_plus_vmc_worst_input", bench::timeEach(10000, [&](size_t) { plan_and_tick(worst); }));
+  }
+  {
+    // Every input's own cost: each of the n inputs run five times in a row
+    // and the fastest of the five kept. A preemption would have to hit all
+    // five runs of one input to show, so the max of this distribution is the
+    // slowest input's cost (with its data in cache after the first run),
+    // where planner_plus_vmc's max is the machine's.
+    std::vector<double> best(n);
+    for (size_t i = 0; i < n; ++i) {
+      double b = 1e300;
+      for (int k = 0; k < 5; ++k) {
+        const int64_t t0 = bench::nowNs();
+        plan_and_tick(i);
+        const int64_t t1 = bench::nowNs();
+        b = std::min(b, double(t1 - t0));
+      }
+      best[i] = b;
+    }
+    run.record("planner_plus_vmc_min_of_5", bench::summarize(best));
   }
   iterationStats("planner_plus_vmc_untracked", plan_and_tick_untracked);
   {
