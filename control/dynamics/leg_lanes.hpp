@@ -8,6 +8,7 @@
 #pragma once
 
 #include "control/common/types.hpp"
+#include "control/dynamics/coordinate_axis_rotation.hpp"
 
 namespace omnileap::dyn {
 
@@ -65,50 +66,16 @@ struct Rot {
   L c, s;  // cos th, sin th
 };
 
-// Joint rotations about coordinate axis AX: only the two other
-// coordinates J, K mix (child_J = c parent_J - s parent_K, ...).
+// Joint rotations about coordinate axis AX on lanes: the shared
+// CoordinateAxisRotation (the link-by-link ABA uses the same on doubles)
+// plus the motion/force transforms the lane algorithms need.
 template <int AX>
-struct Ax {
-  static constexpr int J = (AX + 1) % 3, K = (AX + 2) % 3;
-
-  static V3 toChild(const Rot& e, const V3& x) {
-    V3 y;
-    y[AX] = x[AX];
-    y[J] = e.c * x[J] - e.s * x[K];
-    y[K] = e.s * x[J] + e.c * x[K];
-    return y;
-  }
-  static V3 toParent(const Rot& e, const V3& x) {
-    V3 y;
-    y[AX] = x[AX];
-    y[J] = e.c * x[J] + e.s * x[K];
-    y[K] = -e.s * x[J] + e.c * x[K];
-    return y;
-  }
-  // E^T M E, general 3x3 and symmetric.
-  static void congruenceGeneral(const Rot& e, const L (&M)[3][3], L (&O)[3][3]) {
-    for (int col = 0; col < 3; ++col) {
-      O[AX][col] = M[AX][col];
-      O[J][col] = e.c * M[J][col] + e.s * M[K][col];
-      O[K][col] = -e.s * M[J][col] + e.c * M[K][col];
-    }
-    for (int row = 0; row < 3; ++row) {
-      const L a = O[row][J], b = O[row][K];
-      O[row][J] = e.c * a + e.s * b;
-      O[row][K] = -e.s * a + e.c * b;
-    }
-  }
-  static void congruenceSymmetric(const Rot& e, const S6& M, S6& O) {
-    const L cc = e.c * e.c, ss = e.s * e.s, cs = e.c * e.s;
-    const L &mjj = M.at(J, J), &mkk = M.at(K, K), &mjk = M.at(J, K);
-    const L &maj = M.at(AX, J), &mak = M.at(AX, K);
-    O.at(AX, AX) = M.at(AX, AX);
-    O.at(AX, J) = e.c * maj + e.s * mak;
-    O.at(AX, K) = -e.s * maj + e.c * mak;
-    O.at(J, J) = cc * mjj + 2.0 * cs * mjk + ss * mkk;
-    O.at(K, K) = ss * mjj - 2.0 * cs * mjk + cc * mkk;
-    O.at(J, K) = cs * (mkk - mjj) + (cc - ss) * mjk;
-  }
+struct Ax : CoordinateAxisRotation<AX> {
+  using Base = CoordinateAxisRotation<AX>;
+  using Base::J;
+  using Base::K;
+  using Base::toChild;
+  using Base::toParent;
   // Force child -> parent (X^T f): [E^T n + r x (E^T f); E^T f].
   static Mo forceToParent(const Rot& e, const V3& r, const Mo& f) {
     const V3 ff = toParent(e, f.v);

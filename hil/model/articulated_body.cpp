@@ -19,9 +19,11 @@
 
 #include <cmath>
 
+#include "control/dynamics/coordinate_axis_rotation.hpp"
 #include "control/dynamics/joint_sincos.hpp"
 #include "hil/model/aba_blocks.hpp"
 #include "hil/model/articulated_body_legs.hpp"
+#include "hil/model/articulated_inertia_shift.hpp"
 
 namespace omnileap::hil {
 
@@ -34,57 +36,14 @@ using aba::M3;
 using aba::Motion;
 using aba::Sym3;
 
-// E = Rot(AX, th)^T, th = -axis_sign q: parent -> child coordinates mixes
-// the two coordinates J, K other than the axis:
-//   child_J = c parent_J - s parent_K,  child_K = s parent_J + c parent_K.
+// E = Rot(AX, th)^T, th = -axis_sign q: parent -> child coordinates
+// (control/dynamics/coordinate_axis_rotation.hpp, shared with the lane ABA).
 struct CosSin {
   double c = 1.0, s = 0.0;
 };
 
 template <int AX>
-struct Axis {
-  static constexpr int J = (AX + 1) % 3, K = (AX + 2) % 3;
-
-  static Vec3 toChild(const CosSin& e, const Vec3& x) {
-    Vec3 y;
-    y[AX] = x[AX];
-    y[J] = e.c * x[J] - e.s * x[K];
-    y[K] = e.s * x[J] + e.c * x[K];
-    return y;
-  }
-  static Vec3 toParent(const CosSin& e, const Vec3& x) {
-    Vec3 y;
-    y[AX] = x[AX];
-    y[J] = e.c * x[J] + e.s * x[K];
-    y[K] = -e.s * x[J] + e.c * x[K];
-    return y;
-  }
-  // E^T M E for a general 3x3 block: rows, then columns, mixed alike.
-  static void congruenceGeneral(const CosSin& e, const M3& M, M3& O) {
-    for (int col = 0; col < 3; ++col) {
-      O[AX][col] = M[AX][col];
-      O[J][col] = e.c * M[J][col] + e.s * M[K][col];
-      O[K][col] = -e.s * M[J][col] + e.c * M[K][col];
-    }
-    for (int row = 0; row < 3; ++row) {
-      const double a = O[row][J], b = O[row][K];
-      O[row][J] = e.c * a + e.s * b;
-      O[row][K] = -e.s * a + e.c * b;
-    }
-  }
-  // The same for a symmetric block: 6 numbers in, 6 out.
-  static void congruenceSymmetric(const CosSin& e, const Sym3& M, Sym3& O) {
-    const double c = e.c, s = e.s, cc = c * c, ss = s * s, cs = c * s;
-    const double mjj = M.at(J, J), mkk = M.at(K, K), mjk = M.at(J, K);
-    const double maj = M.at(AX, J), mak = M.at(AX, K);
-    O.at(AX, AX) = M.at(AX, AX);
-    O.at(AX, J) = c * maj + s * mak;
-    O.at(AX, K) = -s * maj + c * mak;
-    O.at(J, J) = cc * mjj + 2.0 * cs * mjk + ss * mkk;
-    O.at(K, K) = ss * mjj - 2.0 * cs * mjk + cc * mkk;
-    O.at(J, K) = cs * (mkk - mjj) + (cc - ss) * mjk;
-  }
-};
+using Axis = dyn::CoordinateAxisRotation<AX>;
 
 // I m for an m with no AX component in either half (the c = v x vJ of a
 // revolute joint about AX): 4 columns of the 6 take part.
@@ -104,47 +63,10 @@ Motion mulNoAxis(const ArtInertia& I, const Motion& m) {
   return r;
 }
 
-// parent += X^T I X with X = [E 0; -E S  E], S = skew(r). With primes for
-// blocks rotated into parent axes (A' = E^T A E, ...) and G = S D':
-//   D_p = D',  B_p = B' + G,  A_p = A' - P - P^T,  P = (B' + G / 2) S,
-// because -B'S + S B'^T - S D' S = -(K S + (K S)^T) for K = B' + G / 2
-// (S D' S is symmetric and S^T = -S).
+// parent += X^T I X: articulated_inertia_shift.hpp (shared with the lane ABA).
 template <int AX>
 void addToParent(const CosSin& e, const Vec3& r, const ArtInertia& I, ArtInertia& parent) {
-  Sym3 Ar, Dr;
-  M3 Br;
-  Axis<AX>::congruenceSymmetric(e, I.A, Ar);
-  Axis<AX>::congruenceGeneral(e, I.B, Br);
-  Axis<AX>::congruenceSymmetric(e, I.D, Dr);
-  const double rx = r.x(), ry = r.y(), rz = r.z();
-  // Dr columns, read once (symmetric: column l = row l).
-  const double d00 = Dr.d[0], d11 = Dr.d[1], d22 = Dr.d[2], d01 = Dr.d[3], d02 = Dr.d[4], d12 = Dr.d[5];
-  const double Dc[3][3] = {{d00, d01, d02}, {d01, d11, d12}, {d02, d12, d22}};
-  M3 K;
-  for (int l = 0; l < 3; ++l) {
-    const double g0 = -rz * Dc[1][l] + ry * Dc[2][l];
-    const double g1 = rz * Dc[0][l] - rx * Dc[2][l];
-    const double g2 = -ry * Dc[0][l] + rx * Dc[1][l];
-    parent.B[0][l] += Br[0][l] + g0;
-    parent.B[1][l] += Br[1][l] + g1;
-    parent.B[2][l] += Br[2][l] + g2;
-    K[0][l] = Br[0][l] + 0.5 * g0;
-    K[1][l] = Br[1][l] + 0.5 * g1;
-    K[2][l] = Br[2][l] + 0.5 * g2;
-  }
-  M3 P;
-  for (int i = 0; i < 3; ++i) {
-    P[i][0] = K[i][1] * rz - K[i][2] * ry;
-    P[i][1] = K[i][2] * rx - K[i][0] * rz;
-    P[i][2] = K[i][0] * ry - K[i][1] * rx;
-  }
-  parent.A.d[0] += Ar.d[0] - 2.0 * P[0][0];
-  parent.A.d[1] += Ar.d[1] - 2.0 * P[1][1];
-  parent.A.d[2] += Ar.d[2] - 2.0 * P[2][2];
-  parent.A.d[3] += Ar.d[3] - P[0][1] - P[1][0];
-  parent.A.d[4] += Ar.d[4] - P[0][2] - P[2][0];
-  parent.A.d[5] += Ar.d[5] - P[1][2] - P[2][1];
-  for (int i = 0; i < 6; ++i) parent.D.d[i] += Dr.d[i];
+  addArticulatedToParent<AX>(e, r, I, parent);
 }
 
 using aba::rigidBias;

@@ -11,6 +11,7 @@
 
 #include "hil/model/aba_blocks.hpp"
 #include "hil/model/articulated_body.hpp"
+#include "hil/model/articulated_inertia_shift.hpp"
 
 namespace omnileap::hil {
 
@@ -43,43 +44,10 @@ Mo mulNoAxis(const Art& I, const Mo& m) {
   return r;
 }
 
-// parent += X^T I X (the closed form of articulated_body.cpp's addToParent).
+// parent += X^T I X: articulated_inertia_shift.hpp (shared with the link-by-link ABA).
 template <int AX>
 void addToParent(const Rot& e, const V3& r, const Art& I, Art& parent) {
-  S6 Ar, Dr;
-  L Br[3][3];
-  Ax<AX>::congruenceSymmetric(e, I.A, Ar);
-  Ax<AX>::congruenceGeneral(e, I.B, Br);
-  Ax<AX>::congruenceSymmetric(e, I.D, Dr);
-  const L &rx = r[0], &ry = r[1], &rz = r[2];
-  L K[3][3];
-  for (int l = 0; l < 3; ++l) {
-    const L& d0 = Dr.at(0, l);
-    const L& d1 = Dr.at(1, l);
-    const L& d2 = Dr.at(2, l);
-    const L g0 = -rz * d1 + ry * d2;
-    const L g1 = rz * d0 - rx * d2;
-    const L g2 = -ry * d0 + rx * d1;
-    parent.B[0][l] += Br[0][l] + g0;
-    parent.B[1][l] += Br[1][l] + g1;
-    parent.B[2][l] += Br[2][l] + g2;
-    K[0][l] = Br[0][l] + 0.5 * g0;
-    K[1][l] = Br[1][l] + 0.5 * g1;
-    K[2][l] = Br[2][l] + 0.5 * g2;
-  }
-  L P[3][3];
-  for (int i = 0; i < 3; ++i) {
-    P[i][0] = K[i][1] * rz - K[i][2] * ry;
-    P[i][1] = K[i][2] * rx - K[i][0] * rz;
-    P[i][2] = K[i][0] * ry - K[i][1] * rx;
-  }
-  parent.A.d[0] += Ar.d[0] - 2.0 * P[0][0];
-  parent.A.d[1] += Ar.d[1] - 2.0 * P[1][1];
-  parent.A.d[2] += Ar.d[2] - 2.0 * P[2][2];
-  parent.A.d[3] += Ar.d[3] - P[0][1] - P[1][0];
-  parent.A.d[4] += Ar.d[4] - P[0][2] - P[2][0];
-  parent.A.d[5] += Ar.d[5] - P[1][2] - P[2][1];
-  for (int i = 0; i < 6; ++i) parent.D.d[i] += Dr.d[i];
+  addArticulatedToParent<AX>(e, r, I, parent);
 }
 
 // Work space of one level (the four links of one depth) in one call.
