@@ -21,7 +21,8 @@ VirtualModelController::VirtualModelController(const config::VmcParams& vmc,
                                                const config::VmcExtraParams& extra)
     : body_gains_(bodyPdGains(vmc, srb, config::kRobot.gravity)),
       weights_(grfQpWeights(vmc)),
-      extra_(extra) {
+      extra_(extra),
+      com_offset_(extra.com_offset_body[0], extra.com_offset_body[1], extra.com_offset_body[2]) {
   cartesian_.kcp = Vec3(vmc.kcp[0], vmc.kcp[1], vmc.kcp[2]);
   cartesian_.kcd = Vec3(vmc.kcd[0], vmc.kcd[1], vmc.kcd[2]);
   for (int i = 0; i < 4; ++i) {
@@ -85,8 +86,9 @@ VmcStatus VirtualModelController::compute(const VmcInput& in, VmcOutput& out) {
   }
   const Mat3& R = in.body.R;
 
-  // Kinematics: foot in the body frame, its Jacobian, and r_i in world axes.
-  Vec3 p_body[4], r_world[4];
+  // Kinematics: foot in the body frame, its Jacobian, r_i in world axes
+  // from the body origin (foot points) and from the CoM (moment arms).
+  Vec3 p_body[4], r_world[4], r_com[4];
   Mat3 J[4];
   int n_contact = 0;
   for (int i = 0; i < 4; ++i) {
@@ -94,6 +96,7 @@ VmcStatus VirtualModelController::compute(const VmcInput& in, VmcOutput& out) {
     kin::footPositionAndJacobian(legs_[i], in.q.segment<3>(3 * i), p_leg, J[i]);
     p_body[i] = legs_[i].abad_location + p_leg;
     r_world[i].noalias() = R * p_body[i];
+    r_com[i].noalias() = R * (p_body[i] - com_offset_);
     n_contact += in.contact[i] ? 1 : 0;
   }
 
@@ -119,7 +122,7 @@ VmcStatus VirtualModelController::compute(const VmcInput& in, VmcOutput& out) {
       for (int i = 0; i < 4; ++i) bounds_contact_[i] = in.contact[i];
       bounds_valid_ = true;
     }
-    setGrfCost(weights_, R, r_world, J, in.contact, out.wrench_desired, problem_);
+    setGrfCost(weights_, R, r_com, J, in.contact, out.wrench_desired, problem_);
     out.qp_status = solver_.solve(problem_, solution_);
     out.qp_iterations = solution_.iterations;
     const bool usable = out.qp_status == qp::QpStatus::kOptimal && solution_.x.allFinite() &&
@@ -133,7 +136,7 @@ VmcStatus VirtualModelController::compute(const VmcInput& in, VmcOutput& out) {
       out.status = VmcStatus::kQpFallback;
     }
   }
-  out.wrench_achieved = wrenchOf(r_world, out.f_world);
+  out.wrench_achieved = wrenchOf(r_com, out.f_world);
 
   // Torques: -J^T R^T f plus the Cartesian PD through J^T.
   const Mat3 Rt = R.transpose();

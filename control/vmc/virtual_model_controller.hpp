@@ -111,6 +111,7 @@ class VirtualModelController {
   GrfQpWeights weights_;
   CartesianGains cartesian_;
   config::VmcExtraParams extra_;
+  Vec3 com_offset_;  // extra_.com_offset_body: the moments' reference point, body frame
   kin::LegParams legs_[4];
 
   qp::DenseQpSolver<kGrfVars, kGrfRows> solver_;

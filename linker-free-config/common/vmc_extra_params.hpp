@@ -30,8 +30,16 @@ struct VmcExtraParams {
   // Share of the planner's acceleration fed forward into a_ref. The paper
   // uses none (0); see README "Deviations" for what the built-in model shows.
   double accel_feedforward;
+  // The whole robot's centre of mass in the body frame (m), standing. The
+  // body origin (the centre of the abad joints) is what the planner and the
+  // CoM PD track, but the GRF QP balances moments about this point: the legs
+  // put the true CoM 7 mm behind and 9 mm below the origin, and balancing
+  // ~300 N of push about the origin instead pitched every jump nose-up
+  // (README "Deviations"). tests/unit/dynamics checks it against the model.
+  // {0, 0, 0} is the paper's single rigid body at the origin.
+  double com_offset_body[3];
 };
 
-inline constexpr VmcExtraParams kVmcExtra{1e-3, 1e-6, 0, 0.9, 1.0};
+inline constexpr VmcExtraParams kVmcExtra{1e-3, 1e-6, 0, 0.9, 1.0, {-0.007132, 0.0, -0.009369}};
 
 }  // namespace omnileap::config

@@ -188,7 +188,7 @@ TEST(Vmc, QpAnswerSatisfiesKktOfBuiltProblemAndCone) {
     }
     // The problem solved is the one for this tick's wrench.
     Vec3 rw[4];
-    vmc_test::feetWorld(in.body.R, in.q, rw);
+    vmc_test::feetFromComWorld(in.body.R, in.q, rw);
     const Vec12 g_expect = -2.0 * vmc_test::denseM(rw).transpose() *
                            (vmc_test::wrenchWeight(config::kVmc) * out.wrench_desired);
     for (int c = 0; c < 12; ++c)

@@ -66,6 +66,13 @@ inline void feetWorld(const Mat3& R, const Vec12& q, Vec3 r[4]) {
   for (int i = 0; i < 4; ++i) r[i] = R * kin::footInBody(i, legQ(q, i));
 }
 
+// The moment arms the controller balances about: feet from the robot's CoM
+// (config::kVmcExtra.com_offset_body in the body frame), world axes.
+inline void feetFromComWorld(const Mat3& R, const Vec12& q, Vec3 r[4]) {
+  const auto& c = config::kVmcExtra.com_offset_body;
+  for (int i = 0; i < 4; ++i) r[i] = R * (kin::footInBody(i, legQ(q, i)) - Vec3(c[0], c[1], c[2]));
+}
+
 // Dense M (6x12) straight from its definition.
 inline Eigen::Matrix<double, 6, 12> denseM(const Vec3 r[4]) {
   Eigen::Matrix<double, 6, 12> M = Eigen::Matrix<double, 6, 12>::Zero();
