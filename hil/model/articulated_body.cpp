@@ -110,13 +110,7 @@ void backwardInertia(const dyn::LinkModel& l, double tau, LinkWork& w, ArtInerti
   w.Dinv = 1.0 / (I.A.at(AX, AX) + l.armature);
   w.u = tau - sg * w.pA.w[AX];
   const Vec3 Wa = w.Dinv * Ua, Wb = w.Dinv * Ub;
-  // Symmetric rank-1 downdates of A and D (6 entries each), B in full.
-  I.A.d[0] -= Wa[0] * Ua[0], I.A.d[1] -= Wa[1] * Ua[1], I.A.d[2] -= Wa[2] * Ua[2];
-  I.A.d[3] -= Wa[0] * Ua[1], I.A.d[4] -= Wa[0] * Ua[2], I.A.d[5] -= Wa[1] * Ua[2];
-  I.D.d[0] -= Wb[0] * Ub[0], I.D.d[1] -= Wb[1] * Ub[1], I.D.d[2] -= Wb[2] * Ub[2];
-  I.D.d[3] -= Wb[0] * Ub[1], I.D.d[4] -= Wb[0] * Ub[2], I.D.d[5] -= Wb[1] * Ub[2];
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) I.B[i][k] -= Wa[i] * Ub[k];
+  downdateThroughJoint(Ua, Ub, Wa, Wb, I);
   Motion pa = mulNoAxis<AX>(I, w.c);
   const double du = w.Dinv * w.u;
   pa.w += w.pA.w + du * w.U.w;

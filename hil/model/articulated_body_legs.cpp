@@ -99,12 +99,7 @@ void backwardInertia(const LegLevelModel& lm, const L& tau, Level& w, Art& IAp, 
   w.Dinv = (I.A.at(AX, AX) + lm.armature).inverse();
   w.u = tau - sg * w.pA.w[AX];
   const V3 Wa = w.Dinv * Ua, Wb = w.Dinv * Ub;
-  I.A.d[0] -= Wa[0] * Ua[0], I.A.d[1] -= Wa[1] * Ua[1], I.A.d[2] -= Wa[2] * Ua[2];
-  I.A.d[3] -= Wa[0] * Ua[1], I.A.d[4] -= Wa[0] * Ua[2], I.A.d[5] -= Wa[1] * Ua[2];
-  I.D.d[0] -= Wb[0] * Ub[0], I.D.d[1] -= Wb[1] * Ub[1], I.D.d[2] -= Wb[2] * Ub[2];
-  I.D.d[3] -= Wb[0] * Ub[1], I.D.d[4] -= Wb[0] * Ub[2], I.D.d[5] -= Wb[1] * Ub[2];
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) I.B[i][k] -= Wa[i] * Ub[k];
+  downdateThroughJoint(Ua, Ub, Wa, Wb, I);
   Mo pa = mulNoAxis<AX>(I, w.c);
   const L du = w.Dinv * w.u;
   pa.w += w.pA.w + du * w.U.w;

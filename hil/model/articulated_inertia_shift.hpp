@@ -20,6 +20,22 @@
 
 namespace omnileap::hil {
 
+// I -= U D^-1 U^T for a revolute joint about AX (U = sg [Ua; Ub], sg^2 = 1;
+// W = D^-1 [Ua; Ub]): the articulated inertia the parent sees through the
+// joint. Symmetric rank-1 downdates of A and D (6 entries each), B in full.
+// Forced inline: as a call, -O2 reloads U and W after every store to I
+// (model_step +1.3 % instructions).
+template <class Art, class V>
+__attribute__((always_inline)) inline void downdateThroughJoint(const V& Ua, const V& Ub, const V& Wa,
+                                                                const V& Wb, Art& I) {
+  I.A.d[0] -= Wa[0] * Ua[0], I.A.d[1] -= Wa[1] * Ua[1], I.A.d[2] -= Wa[2] * Ua[2];
+  I.A.d[3] -= Wa[0] * Ua[1], I.A.d[4] -= Wa[0] * Ua[2], I.A.d[5] -= Wa[1] * Ua[2];
+  I.D.d[0] -= Wb[0] * Ub[0], I.D.d[1] -= Wb[1] * Ub[1], I.D.d[2] -= Wb[2] * Ub[2];
+  I.D.d[3] -= Wb[0] * Ub[1], I.D.d[4] -= Wb[0] * Ub[2], I.D.d[5] -= Wb[1] * Ub[2];
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) I.B[i][k] -= Wa[i] * Ub[k];
+}
+
 template <int AX, class E, class R, class Art>
 void addArticulatedToParent(const E& e, const R& r, const Art& I, Art& parent) {
   using Rot = dyn::CoordinateAxisRotation<AX>;

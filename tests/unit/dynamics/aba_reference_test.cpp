@@ -20,15 +20,8 @@ using namespace omnileap;
 
 namespace {
 
-// Motion cross-product matrix v x, and its force dual v x* = -(v x)^T.
-Mat6 crm(const Vec6& v) {
-  Mat6 X = Mat6::Zero();
-  X.topLeftCorner<3, 3>() = skew(v.head<3>());
-  X.bottomRightCorner<3, 3>() = skew(v.head<3>());
-  X.bottomLeftCorner<3, 3>() = skew(v.tail<3>());
-  return X;
-}
-Mat6 crf(const Vec6& v) { return -crm(v).transpose(); }
+using dyntest::crf;
+using dyntest::crm;
 
 dyn::VecV textbookAba(const dyn::RobotModel& m, const dyn::RobotState& s, const Vec12& tau, const Vec3 f_world[4]) {
   constexpr int n = dyn::kNumLinks;

@@ -59,4 +59,16 @@ inline dyn::RobotState constantTwistState(const dyn::RobotState& s0, double t) {
   return s;
 }
 
+// Textbook spatial cross products as 6x6 matrices (Featherstone's crm,
+// crf), for the reference algorithms the tests compare against: v x m =
+// crm(v) m for motions, v x* f = crf(v) f = -crm(v)^T f for forces.
+inline Mat6 crm(const Vec6& v) {
+  Mat6 X = Mat6::Zero();
+  X.topLeftCorner<3, 3>() = skew(v.head<3>());
+  X.bottomRightCorner<3, 3>() = skew(v.head<3>());
+  X.bottomLeftCorner<3, 3>() = skew(v.tail<3>());
+  return X;
+}
+inline Mat6 crf(const Vec6& v) { return -crm(v).transpose(); }
+
 }  // namespace dyntest

@@ -17,14 +17,8 @@ namespace {
 
 constexpr int n = dyn::kNumLinks;
 
-Mat6 crm(const Vec6& v) {
-  Mat6 X = Mat6::Zero();
-  X.topLeftCorner<3, 3>() = skew(v.head<3>());
-  X.bottomRightCorner<3, 3>() = skew(v.head<3>());
-  X.bottomLeftCorner<3, 3>() = skew(v.tail<3>());
-  return X;
-}
-Mat6 crf(const Vec6& v) { return -crm(v).transpose(); }
+using dyntest::crf;
+using dyntest::crm;
 
 dyn::MatV textbookCrba(const dyn::RobotModel& m, const dyn::RobotState& s) {
   Mat6 X[n], Ic[n];
