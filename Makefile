@@ -4,25 +4,40 @@
 #   make test         build and run every test; last line "N passed, N failed"
 #   make bench        run the benchmarks (medians, p99, max, callgrind counts)
 #   make run          the main job (eight-direction jump sequence on the model)
+#   make robot        the robot binary for the config's robot computer (static, stripped)
 #   make fuzz         long libFuzzer runs (ASan+UBSan)
-#   make clean
+#   make clean        remove build/;  make distclean: also the download cache
 #   make CONFIG=<name>  choose a robot configuration from linker-free-config/
+#   V=1               show the full command lines
 #
-# Layout of the build tree (CONFIG is part of every object path, so two
-# configurations never share an object):
-#   build/obj/<CONFIG>/<mode>/<source>.o    mode = release (tools, bench) or
-#                                           check (tests: asserts and Eigen's
-#                                           runtime heap guard live)
-#   build/obj/<CONFIG>/<mode>/lib/lib<module>.a
-#   build/bin/<tool>                        tools of the last CONFIG built
-#   build/test/<CONFIG>/<group>             gtest binaries
-#   build/bench/                            benchmark binaries and results
+# Two kinds of CPU target, never the build machine's -march=native:
+#   HOST_MARCH   everything that runs on the build machine (tests, tools,
+#                benchmarks): a fixed baseline, -march=x86-64-v3 (AVX2, FMA)
+#                by default, -march=x86-64-v2 on a CPU without AVX2/FMA.
+#   ROBOT_MARCH  the robot binary only: named by the config's config.mk
+#                (ROBOT_CPU, ROBOT_MARCH), e.g. the paper's i3-8145U NUC.
 #
-# A "module" is one directory with .cpp files under control/, drivers/,
-# hil/, firmware/ or platform/; it becomes one static library. Tools
-# (tools/<name>/) and test groups (tests/unit/<group>/, tests/bench/<name>/)
-# list the modules they link in a file named LIBS, so one broken module does
-# not stop the others from building.
+# Layout of the build tree. Every object path holds the config and the CPU
+# target, so a different config or target never reuses an object:
+#   build/obj/<CONFIG>/<target>/<mode>/<source>.o   mode: release (tools,
+#          bench), check (tests: asserts and Eigen's heap guard live),
+#          callgrind (instruction counts), robot (the robot binary)
+#   build/obj/<CONFIG>/<target>/<mode>/lib/lib<module>.a
+#   build/bin/<tool>                  tools of the last CONFIG/HOST_MARCH built
+#   build/test/<CONFIG>/<group>       gtest binaries; build/test/<CONFIG>/bin/ the
+#                                     tools built from the check objects
+#   build/bench/                      benchmark binaries and results
+#   build/robot/<CONFIG>/<ROBOT_CPU>/omnileap-fw   the robot binary
+#
+# Modules and programs. A module is one folder with sources under control/,
+# drivers/, hil/, firmware/ or platform/ (one static library), or a header-only
+# helper folder (tools/common, tests/common, tests/bench/common). A program is
+# a tool (tools/<name>/), a test group (tests/unit/<group>/), a benchmark
+# (tests/bench/<name>/) or the robot binary (firmware/main/). Each module and
+# program lists the modules it uses DIRECTLY in a file named DEPS (one folder
+# per line, nothing else); the build links the closure. `make test` checks
+# every DEPS file against the folder's #include lines
+# (tools/build/module_deps.py --check; --write regenerates them).
 
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
@@ -36,16 +51,18 @@ CONFIG_DIR := linker-free-config/$(CONFIG)
 ifeq ($(wildcard $(CONFIG_DIR)/omnileap_config.hpp),)
 $(error CONFIG=$(CONFIG): no $(CONFIG_DIR)/omnileap_config.hpp; available: $(notdir $(patsubst %/omnileap_config.hpp,%,$(wildcard linker-free-config/*/omnileap_config.hpp))))
 endif
--include $(CONFIG_DIR)/config.mk
+include $(CONFIG_DIR)/config.mk
+ifeq ($(strip $(ROBOT_CPU)),)
+$(error $(CONFIG_DIR)/config.mk must name the robot computer: ROBOT_CPU and ROBOT_MARCH)
+endif
+ifneq ($(filter -march=native -mtune=native,$(ROBOT_MARCH)),)
+$(error ROBOT_MARCH=$(ROBOT_MARCH): name the robot's CPU (e.g. -march=skylake), not the build machine's)
+endif
 
 # V=1 shows the full command lines.
 Q := $(if $(V),,@)
-
-B := build
-OBJROOT := $(B)/obj/$(CONFIG)
-BIN := $(B)/bin
-TESTBIN := $(B)/test/$(CONFIG)
-BENCHBIN := $(B)/bench/bin
+empty :=
+space := $(empty) $(empty)
 
 CXX ?= g++
 ifeq ($(CXX),c++)
@@ -53,8 +70,45 @@ CXX := g++
 endif
 CXXSTD := -std=c++17
 EIGEN_INC := /usr/include/eigen3
-# Target CPU flags come from the config (config.mk); -march=native by default.
-MARCH ?= -march=native
+
+# ------------------------------------------------------------ CPU targets --
+ifneq ($(MARCH),)
+$(warning MARCH is not used any more: HOST_MARCH=$(MARCH) for host builds, ROBOT_MARCH/ROBOT_CPU in config.mk for the robot binary)
+HOST_MARCH := $(MARCH)
+endif
+HOST_HAS_V3 := $(shell grep -qw avx2 /proc/cpuinfo && grep -qw fma /proc/cpuinfo && grep -qw bmi2 /proc/cpuinfo && echo yes)
+HOST_MARCH ?= $(if $(HOST_HAS_V3),-march=x86-64-v3,-march=x86-64-v2)
+ifneq ($(filter -march=native -mtune=native,$(HOST_MARCH)),)
+$(error HOST_MARCH=$(HOST_MARCH): host builds use a fixed baseline so that results do not depend on the build machine)
+endif
+# valgrind 3.19 decodes up to AVX2, and the instruction counts compare across
+# machines only at one fixed target.
+CALLGRIND_MARCH := -march=x86-64-v3
+# A folder name for a set of target flags: "-march=x86-64-v3" -> "x86-64-v3".
+target_key = $(subst $(space),_,$(subst =,-,$(patsubst -march=%,%,$(strip $(1)))))
+HOST_KEY := $(call target_key,$(HOST_MARCH))
+ROBOT_KEY := $(call target_key,$(ROBOT_MARCH))
+
+# GCC 12's avx512fintrin.h trips -Wuninitialized on Eigen's AVX-512 code (a
+# false positive in the system header, fixed in GCC 13). For an AVX-512 robot
+# target only, that one header is included first with the warning off inside
+# it; our own code keeps every warning an error.
+target_has_avx512 = $(shell $(CXX) $(1) -dM -E -x c++ /dev/null 2>/dev/null | grep -q __AVX512F__ && echo yes)
+AVX512_WORKAROUND := -include platform/compiler/gcc12_avx512_uninit.hpp
+ROBOT_WORKAROUND := $(if $(call target_has_avx512,$(ROBOT_MARCH)),$(AVX512_WORKAROUND))
+
+B := build
+OBJ_release := $(B)/obj/$(CONFIG)/$(HOST_KEY)/release
+OBJ_check := $(B)/obj/$(CONFIG)/$(HOST_KEY)/check
+OBJ_callgrind := $(B)/obj/$(CONFIG)/$(call target_key,$(CALLGRIND_MARCH))/callgrind
+OBJ_robot := $(B)/obj/$(CONFIG)/$(ROBOT_KEY)/robot
+MODES := release check callgrind robot
+BIN := $(B)/bin
+TESTBIN := $(B)/test/$(CONFIG)
+BENCHBIN := $(B)/bench/bin
+CALLGRINDBIN := $(B)/bench/callgrind-bin
+ROBOT_DIR := $(B)/robot/$(CONFIG)/$(ROBOT_CPU)
+ROBOT_BIN := $(ROBOT_DIR)/omnileap-fw
 
 COMMON_FLAGS := $(CXXSTD) -isystem $(EIGEN_INC) -I. -Ilinker-free-config -I$(CONFIG_DIR) \
   -DEIGEN_RUNTIME_NO_MALLOC -MMD -MP -pipe
@@ -63,18 +117,14 @@ STRICT_FLAGS := -fno-exceptions -fno-rtti -fno-threadsafe-statics \
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promotion -Werror
 # Tools and tests may allocate and throw (gtest does); warnings still errors.
 LOOSE_FLAGS := -Wall -Wextra -Wshadow -Werror
-RELEASE_FLAGS := -O3 $(MARCH) -DNDEBUG -g
-CHECK_FLAGS := -O1 $(MARCH) -g -fno-omit-frame-pointer
-# Instruction counts (valgrind --tool=callgrind) come from a separate build:
-# valgrind 3.19 cannot decode AVX-512, which -march=native emits on this
-# machine, and the peers' counts quoted in the issues were taken at
-# -O2 -march=x86-64-v3.
-CALLGRIND_FLAGS := -O2 -march=x86-64-v3 -DNDEBUG -g
+MODE_FLAGS_release := -O3 $(HOST_MARCH) -DNDEBUG -g
+MODE_FLAGS_check := -O1 $(HOST_MARCH) -g -fno-omit-frame-pointer
+MODE_FLAGS_callgrind := -O2 $(CALLGRIND_MARCH) -DNDEBUG -g
+MODE_FLAGS_robot := -O3 $(ROBOT_MARCH) -DNDEBUG -g $(ROBOT_WORKAROUND)
 STRICT_DIRS := control/% drivers/% hil/% firmware/% platform/%
 
-flags_for = $(COMMON_FLAGS) \
-  $(if $(filter $(STRICT_DIRS),$(1)),$(STRICT_FLAGS),$(LOOSE_FLAGS)) \
-  $(if $(findstring /check/,$(2)),$(CHECK_FLAGS),$(if $(findstring /callgrind/,$(2)),$(CALLGRIND_FLAGS),$(RELEASE_FLAGS)))
+# flags_for <source> <mode>
+flags_for = $(COMMON_FLAGS) $(if $(filter $(STRICT_DIRS),$(1)),$(STRICT_FLAGS),$(LOOSE_FLAGS)) $(MODE_FLAGS_$(2))
 
 LDLIBS_COMMON := -lpthread -lutil
 
@@ -87,115 +137,128 @@ $(DEPS_STAMP): tools/install-deps.sh
 	@mkdir -p $(B) && touch $@
 deps: $(DEPS_STAMP)
 
-# -------------------------------------------------------------- modules ---
-MODULE_SRCS := $(wildcard control/*/*.cpp drivers/*/*.cpp hil/*/*.cpp firmware/*/*.cpp platform/*/*.cpp firmware/*.cpp platform/*.cpp)
+# ------------------------------------------------- modules and programs ---
+LIB_TOPS := control drivers hil firmware platform
+ROBOT_MAIN_DIR := firmware/main
+MODULE_SRCS := $(filter-out $(ROBOT_MAIN_DIR)/%,$(wildcard $(addsuffix /*/*.cpp,$(LIB_TOPS)) $(addsuffix /*.cpp,$(LIB_TOPS))))
 MODULES := $(sort $(patsubst %/,%,$(dir $(MODULE_SRCS))))
+HEADER_MODULES := $(sort $(filter-out $(MODULES),$(patsubst %/,%,$(dir $(wildcard $(addsuffix /*/*.hpp,$(LIB_TOPS)) \
+  $(addsuffix /*.hpp,$(LIB_TOPS)) tools/common/*.hpp tests/common/*.hpp tests/bench/common/*.hpp)))))
+TOOL_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tools/*/*.cpp))))
+TEST_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/unit/*/*.cpp))))
+BENCH_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/bench/*/*.cpp))))
+HAVE_ROBOT_MAIN := $(wildcard $(ROBOT_MAIN_DIR)/*.cpp)
+PROGRAM_DIRS := $(TOOL_DIRS) $(TEST_DIRS) $(BENCH_DIRS) $(if $(HAVE_ROBOT_MAIN),$(ROBOT_MAIN_DIR))
+ALL_MODULES := $(sort $(MODULES) $(HEADER_MODULES))
+
+# DEPS_<dir>: the direct dependencies a folder declares; unknown names stop
+# the build with the file that names them.
+$(foreach d,$(ALL_MODULES) $(PROGRAM_DIRS),$(eval DEPS_$(d) := $(strip $(file <$(d)/DEPS))))
+$(foreach d,$(ALL_MODULES) $(PROGRAM_DIRS),$(foreach m,$(DEPS_$(d)),$(if $(filter $(m),$(ALL_MODULES)),,\
+  $(error $(d)/DEPS names "$(m)", which is not a module (folders with sources under $(LIB_TOPS), or tools/common, tests/common, tests/bench/common)))))
+# closure <dir>: every module reachable from the folder's DEPS.
+_closure = $(if $(1),$(call _closure,$(filter-out $(2) $(1),$(sort $(foreach d,$(1),$(DEPS_$(d))))),$(sort $(2) $(1))),$(2))
+closure = $(call _closure,$(DEPS_$(1)),)
+
 lib_name = $(subst /,_,$(1))
-lib_path = $(OBJROOT)/$(2)/lib/lib$(call lib_name,$(1)).a
-module_objs = $(patsubst %.cpp,$(OBJROOT)/$(2)/%.o,$(wildcard $(1)/*.cpp))
+lib_path = $(OBJ_$(2))/lib/lib$(call lib_name,$(1)).a
+objs_of = $(patsubst %.cpp,$(OBJ_$(2))/%.o,$(wildcard $(1)/*.cpp))
+# libs_of <program dir> <mode>: the libraries of its closure (header-only
+# modules have none).
+libs_of = $(foreach m,$(filter $(MODULES),$(call closure,$(1))),$(call lib_path,$(m),$(2)))
 
 define MODULE_RULES
-$(call lib_path,$(1),$(2)): $(call module_objs,$(1),$(2))
+$(call lib_path,$(1),$(2)): $(call objs_of,$(1),$(2))
 	@mkdir -p $$(@D)
 	@rm -f $$@
 	$(Q)ar rcs $$@ $$^
 endef
-$(foreach m,$(MODULES),$(foreach x,release check callgrind,$(eval $(call MODULE_RULES,$(m),$(x)))))
-
-# libs a tool/test dir links: the modules named in its LIBS file that have
-# sources (header-only modules need no library).
-libs_of = $(foreach m,$(filter $(MODULES),$(shell cat $(1)/LIBS 2>/dev/null)),$(call lib_path,$(m),$(2)))
+$(foreach m,$(MODULES),$(foreach x,$(MODES),$(eval $(call MODULE_RULES,$(m),$(x)))))
 
 # ------------------------------------------------------------- compile ----
-$(OBJROOT)/release/%.o: %.cpp | $(DEPS_STAMP)
-	@mkdir -p $(@D)
-	@$(if $(Q),echo "  CXX  $< [$(CONFIG) release]")
-	$(Q)$(CXX) $(call flags_for,$<,$@) -c $< -o $@
-$(OBJROOT)/check/%.o: %.cpp | $(DEPS_STAMP)
-	@mkdir -p $(@D)
-	@$(if $(Q),echo "  CXX  $< [$(CONFIG) check]")
-	$(Q)$(CXX) $(call flags_for,$<,$@) -c $< -o $@
-$(OBJROOT)/callgrind/%.o: %.cpp | $(DEPS_STAMP)
-	@mkdir -p $(@D)
-	@$(if $(Q),echo "  CXX  $< [$(CONFIG) callgrind]")
-	$(Q)$(CXX) $(call flags_for,$<,$@) -c $< -o $@
+# One pattern rule per build mode.
+define COMPILE_RULE
+$(OBJ_$(1))/%.o: %.cpp | $(DEPS_STAMP)
+	@mkdir -p $$(@D)
+	@$(if $(Q),echo "  CXX  $$< [$(CONFIG) $(1) $(if $(filter robot,$(1)),$(ROBOT_KEY),$(if $(filter callgrind,$(1)),$(call target_key,$(CALLGRIND_MARCH)),$(HOST_KEY)))]")
+	$(Q)$(CXX) $$(call flags_for,$$<,$(1)) -c $$< -o $$@
+endef
+$(foreach x,$(MODES),$(eval $(call COMPILE_RULE,$(x))))
 
-# Binaries of build/bin belong to one CONFIG at a time: relink when it changes.
-CONFIG_STAMP := $(BIN)/.config
-$(CONFIG_STAMP): FORCE
-	@mkdir -p $(@D)
-	@echo $(CONFIG) | cmp -s - $@ || echo $(CONFIG) > $@
+# Link outputs outlive a change of CONFIG or HOST_MARCH (build/bin is shared):
+# each output folder remembers what it was linked for and relinks on change.
+# stamp_rule <stamp file> <content>
+define STAMP_RULE
+$(1): FORCE
+	@mkdir -p $$(@D)
+	@echo '$(2)' | cmp -s - $$@ || echo '$(2)' > $$@
+endef
+BIN_STAMP := $(BIN)/.config
+TEST_STAMP := $(TESTBIN)/.host
+BENCH_STAMP := $(BENCHBIN)/.config
+CALLGRIND_STAMP := $(CALLGRINDBIN)/.config
+$(eval $(call STAMP_RULE,$(BIN_STAMP),$(CONFIG) $(HOST_MARCH)))
+$(eval $(call STAMP_RULE,$(TEST_STAMP),$(HOST_MARCH)))
+$(eval $(call STAMP_RULE,$(BENCH_STAMP),$(CONFIG) $(HOST_MARCH)))
+$(eval $(call STAMP_RULE,$(CALLGRIND_STAMP),$(CONFIG)))
 FORCE:
 
 # ----------------------------------------------------- C library ----------
 # build/lib/libomnileap.a: every control/ module (release) behind the C
 # interface control/capi/omnileap_c.h, for other simulators and bridges.
+# The programs in CLIB_PROGRAMS link the controller through this one archive
+# (of their own build mode) instead of the module libraries, so a test proves
+# the archive is complete.
 CONTROL_MODULES := $(filter control/%,$(MODULES))
+CLIB_PROGRAMS := tools/capi-example
 OMNILEAP_LIB := $(B)/lib/libomnileap.a
-$(OMNILEAP_LIB): $(foreach m,$(CONTROL_MODULES),$(call module_objs,$(m),release)) $(CONFIG_STAMP)
+CHECK_OMNILEAP_LIB := $(TESTBIN)/lib/libomnileap.a
+clib_of = $(if $(filter check,$(1)),$(CHECK_OMNILEAP_LIB),$(OMNILEAP_LIB))
+$(OMNILEAP_LIB): $(foreach m,$(CONTROL_MODULES),$(call objs_of,$(m),release)) $(BIN_STAMP)
+$(CHECK_OMNILEAP_LIB): $(foreach m,$(CONTROL_MODULES),$(call objs_of,$(m),check))
+$(OMNILEAP_LIB) $(CHECK_OMNILEAP_LIB):
 	@mkdir -p $(@D)
 	@rm -f $@
 	@$(if $(Q),echo "  AR   $@")
 	$(Q)ar rcs $@ $(filter %.o,$^)
 lib: $(OMNILEAP_LIB)
+# program_libs <program dir> <mode>
+program_libs = $(if $(filter $(1),$(CLIB_PROGRAMS)),$(call clib_of,$(2)) \
+  $(foreach m,$(filter-out control/%,$(filter $(MODULES),$(call closure,$(1)))),$(call lib_path,$(m),$(2))),$(call libs_of,$(1),$(2)))
 
-# --------------------------------------------------------------- tools ----
-# tools/<name>/ -> build/bin/<name> (release). make test builds the same tools
-# from the check objects into build/test/<CONFIG>/bin/ (the shell tests use
-# those, through $OMNILEAP_BIN), so a test run compiles every source once.
-# A LIBS file may name "libomnileap": the C library of the same mode.
-TOOL_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tools/*/*.cpp))))
+# ------------------------------------------------------------ programs ----
+# A test group whose sources define main() links gtest without gtest_main.
+defines_main = $(shell grep -l '^int main' $(1)/*.cpp 2>/dev/null)
+# $(1) program dir, $(2) mode, $(3) output file, $(4) stamp, $(5) extra link flags
+define PROGRAM_RULES
+$(3): $(call objs_of,$(1),$(2)) $(call program_libs,$(1),$(2)) $(4)
+	@mkdir -p $$(@D)
+	@$(if $(Q),echo "  LD   $$@")
+	$(Q)$(CXX) $(MODE_FLAGS_$(2)) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(5) $(LDLIBS_COMMON)
+endef
 TOOLS := $(foreach d,$(TOOL_DIRS),$(BIN)/$(notdir $(d)))
 TEST_TOOLS := $(foreach d,$(TOOL_DIRS),$(TESTBIN)/bin/$(notdir $(d)))
-CHECK_OMNILEAP_LIB := $(TESTBIN)/lib/libomnileap.a
-$(CHECK_OMNILEAP_LIB): $(foreach m,$(CONTROL_MODULES),$(call module_objs,$(m),check))
-	@mkdir -p $(@D)
-	@rm -f $@
-	$(Q)ar rcs $@ $(filter %.o,$^)
-omnileap_lib_of = $(if $(filter libomnileap,$(shell cat $(1)/LIBS 2>/dev/null)),$(if $(filter check,$(2)),$(CHECK_OMNILEAP_LIB),$(OMNILEAP_LIB)))
-# $(1) tool dir, $(2) mode, $(3) output dir, $(4) link flags
-define TOOL_RULES
-$(3)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/$(2)/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),$(2)) $(call omnileap_lib_of,$(1),$(2)) $(CONFIG_STAMP)
-	@mkdir -p $$(@D)
-	@$(if $(Q),echo "  LD   $$@")
-	$(Q)$(CXX) $(4) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON) $$(if $$(filter release,$(2)),$$(TOOL_LDLIBS_$(notdir $(1))))
-endef
-$(foreach d,$(TOOL_DIRS),$(eval $(call TOOL_RULES,$(d),release,$(BIN),$(RELEASE_FLAGS))))
-$(foreach d,$(TOOL_DIRS),$(eval $(call TOOL_RULES,$(d),check,$(TESTBIN)/bin,$(CHECK_FLAGS))))
-
-# --------------------------------------------------------------- tests ----
-# tests/unit/<group>/*.cpp -> one gtest binary per group (check mode).
-# A group that defines main() itself lists "own-main" in its LIBS file.
-GTEST_LIBS := -lgtest -lpthread
-TEST_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/unit/*/*.cpp))))
 TESTS := $(foreach d,$(TEST_DIRS),$(TESTBIN)/$(notdir $(d)))
-define TEST_RULES
-$(TESTBIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/check/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),check)
-	@mkdir -p $$(@D)
-	@$(if $(Q),echo "  LD   $$@")
-	$(Q)$(CXX) $(CHECK_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group \
-	  $$(if $$(filter own-main,$$(shell cat $(1)/LIBS 2>/dev/null)),-lgtest,-lgtest_main -lgtest) $(LDLIBS_COMMON)
-endef
-$(foreach d,$(TEST_DIRS),$(eval $(call TEST_RULES,$(d))))
-
-# tests/bench/<name>/*.cpp -> one benchmark binary each (release mode).
-BENCH_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/bench/*/*.cpp))))
 BENCHES := $(foreach d,$(BENCH_DIRS),$(BENCHBIN)/$(notdir $(d)))
-CALLGRIND_BENCHES := $(foreach d,$(BENCH_DIRS),$(B)/bench/callgrind-bin/$(notdir $(d)))
-define BENCH_RULES
-$(BENCHBIN)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/release/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),release)
-	@mkdir -p $$(@D)
-	@$(if $(Q),echo "  LD   $$@")
-	$(Q)$(CXX) $(RELEASE_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON)
-endef
-$(foreach d,$(BENCH_DIRS),$(eval $(call BENCH_RULES,$(d))))
-define CALLGRIND_BENCH_RULES
-$(B)/bench/callgrind-bin/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/callgrind/%.o,$(wildcard $(1)/*.cpp)) $(call libs_of,$(1),callgrind)
-	@mkdir -p $$(@D)
-	@$(if $(Q),echo "  LD   $$@")
-	$(Q)$(CXX) $(CALLGRIND_FLAGS) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON)
-endef
-$(foreach d,$(BENCH_DIRS),$(eval $(call CALLGRIND_BENCH_RULES,$(d))))
+CALLGRIND_BENCHES := $(foreach d,$(BENCH_DIRS),$(CALLGRINDBIN)/$(notdir $(d)))
+GTEST_LINK = $(if $(call defines_main,$(1)),-lgtest,-lgtest_main -lgtest)
+$(foreach d,$(TOOL_DIRS),$(eval $(call PROGRAM_RULES,$(d),release,$(BIN)/$(notdir $(d)),$(BIN_STAMP))))
+$(foreach d,$(TOOL_DIRS),$(eval $(call PROGRAM_RULES,$(d),check,$(TESTBIN)/bin/$(notdir $(d)),$(TEST_STAMP))))
+$(foreach d,$(TEST_DIRS),$(eval $(call PROGRAM_RULES,$(d),check,$(TESTBIN)/$(notdir $(d)),$(TEST_STAMP),$(call GTEST_LINK,$(d)))))
+$(foreach d,$(BENCH_DIRS),$(eval $(call PROGRAM_RULES,$(d),release,$(BENCHBIN)/$(notdir $(d)),$(BENCH_STAMP))))
+$(foreach d,$(BENCH_DIRS),$(eval $(call PROGRAM_RULES,$(d),callgrind,$(CALLGRINDBIN)/$(notdir $(d)),$(CALLGRIND_STAMP))))
+
+# The robot binary (firmware/main): on the host for runs and tests like any
+# tool, and for the robot computer as one static, stripped file.
+ifneq ($(HAVE_ROBOT_MAIN),)
+$(eval $(call PROGRAM_RULES,$(ROBOT_MAIN_DIR),release,$(BIN)/omnileap-fw,$(BIN_STAMP)))
+$(eval $(call PROGRAM_RULES,$(ROBOT_MAIN_DIR),check,$(TESTBIN)/bin/omnileap-fw,$(TEST_STAMP)))
+$(eval $(call PROGRAM_RULES,$(ROBOT_MAIN_DIR),robot,$(ROBOT_BIN),,-static -s))
+TOOLS += $(BIN)/omnileap-fw
+TEST_TOOLS += $(TESTBIN)/bin/omnileap-fw
+endif
+robot: $(ROBOT_BIN)
+	@echo "robot binary for $(ROBOT_CPU) ($(ROBOT_MARCH)): $(ROBOT_BIN), $$(stat -c %s $(ROBOT_BIN)) bytes"
 
 # Extra rules that belong to one part of the tree (fuzz targets, plots, ...).
 -include $(wildcard tests/*/rules.mk tools/*/rules.mk hil/*/rules.mk)
@@ -224,10 +287,21 @@ bench: $(BENCHES) $(CALLGRIND_BENCHES) $(TOOLS) $(BENCH_EXTRA_DEPS)
 run: $(TOOLS)
 	@bash tools/run-main-job.sh
 
+# Downloads (the VM's kernel and packages) live outside build/, so that
+# `make clean` never throws them away.
+DOWNLOAD_CACHE := $(or $(XDG_CACHE_HOME),$(HOME)/.cache)/omnileap
 clean:
 	rm -rf $(B)
+distclean: clean
+	rm -rf $(DOWNLOAD_CACHE)
 
-.PHONY: all lib tools tests-build test second-config-tests bench run clean deps fuzz FORCE
+# Prints the build's view of itself (make print-targets).
+print-targets:
+	@echo "host: $(HOST_MARCH) (objects in build/obj/$(CONFIG)/$(HOST_KEY)/)"
+	@echo "robot: $(ROBOT_CPU) $(ROBOT_MARCH) (objects in build/obj/$(CONFIG)/$(ROBOT_KEY)/robot/)$(if $(ROBOT_WORKAROUND), with the GCC 12 AVX-512 header workaround)"
+
+.PHONY: all lib tools tests-build test second-config-tests bench run robot clean distclean deps fuzz print-targets FORCE
 
 DEPFILES := $(shell find $(B)/obj -name '*.d' 2>/dev/null)
 -include $(DEPFILES)
+print-%: ; @echo '$* = $($*)'
