@@ -89,7 +89,8 @@ deps: $(DEPS_STAMP)
 
 # -------------------------------------------------------------- modules ---
 MODULE_SRCS := $(wildcard control/*/*.cpp drivers/*/*.cpp hil/*/*.cpp firmware/*/*.cpp platform/*/*.cpp firmware/*.cpp platform/*.cpp)
-MODULES := $(sort $(patsubst %/,%,$(dir $(MODULE_SRCS))))
+# firmware/main is the robot binary's main, not a library (rule below).
+MODULES := $(filter-out firmware/main,$(sort $(patsubst %/,%,$(dir $(MODULE_SRCS)))))
 lib_name = $(subst /,_,$(1))
 lib_path = $(OBJROOT)/$(2)/lib/lib$(call lib_name,$(1)).a
 module_objs = $(patsubst %.cpp,$(OBJROOT)/$(2)/%.o,$(wildcard $(1)/*.cpp))
@@ -162,6 +163,31 @@ $(3)/$(notdir $(1)): $(patsubst %.cpp,$(OBJROOT)/$(2)/%.o,$(wildcard $(1)/*.cpp)
 endef
 $(foreach d,$(TOOL_DIRS),$(eval $(call TOOL_RULES,$(d),release,$(BIN),$(RELEASE_FLAGS))))
 $(foreach d,$(TOOL_DIRS),$(eval $(call TOOL_RULES,$(d),check,$(TESTBIN)/bin,$(CHECK_FLAGS))))
+
+# ------------------------------------------------------- robot binary ----
+# build/bin/omnileap-fw: the objects of firmware/main/ (its main) linked with
+# the modules of firmware/main/LIBS, which name no hil/ module
+# (tests/scripts/robot_binary_no_hil.sh checks the symbols). make test links
+# the check copy build/test/<CONFIG>/bin/omnileap-fw like the tools'.
+# STATIC=1 links a stripped, fully static binary (for a robot computer
+# without the build's shared libraries); FORCE relinks so switching STATIC
+# on and off always gives the asked-for kind.
+FW_MAIN := firmware/main
+ifeq ($(STATIC),1)
+FW_MAIN_LDLIBS := -static -s
+$(BIN)/omnileap-fw: FORCE
+endif
+# $(1) mode, $(2) output dir, $(3) link flags
+define FW_MAIN_RULES
+$(2)/omnileap-fw: $(patsubst %.cpp,$(OBJROOT)/$(1)/%.o,$(wildcard $(FW_MAIN)/*.cpp)) $(call libs_of,$(FW_MAIN),$(1)) $(CONFIG_STAMP)
+	@mkdir -p $$(@D)
+	@$(if $(Q),echo "  LD   $$@")
+	$(Q)$(CXX) $(3) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(LDLIBS_COMMON) $$(if $$(filter release,$(1)),$$(FW_MAIN_LDLIBS))
+endef
+$(eval $(call FW_MAIN_RULES,release,$(BIN),$(RELEASE_FLAGS)))
+$(eval $(call FW_MAIN_RULES,check,$(TESTBIN)/bin,$(CHECK_FLAGS)))
+TOOLS += $(BIN)/omnileap-fw
+TEST_TOOLS += $(TESTBIN)/bin/omnileap-fw
 
 # --------------------------------------------------------------- tests ----
 # tests/unit/<group>/*.cpp -> one gtest binary per group (check mode).

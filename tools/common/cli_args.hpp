@@ -1,4 +1,4 @@
-// Command-line helpers shared by the tools (omnileap-fw, omnileap-robot-emu):
+// Command-line helpers of the host tools (omnileap-robot-emu; the firmware binaries have their own, heap-free, in firmware/runtime/cli.hpp):
 // usage errors with the tool's name and exit status 2, whole numbers and
 // reals checked against a range, comma-separated lists, and "option needs
 // a value". Tools may allocate; header-only so no tool links another's code.

@@ -1,32 +1,30 @@
-#include "logger.hpp"
+#include "firmware/runtime/logger.hpp"
 
-#include <pthread.h>
 #include <sched.h>
 #include <unistd.h>
 
 #include "drivers/canlog/candump_line.hpp"
-#include "platform/realtime.hpp"
 
-namespace omnileap::fwtool {
+namespace omnileap::fwrt {
 
-Logger::Logger(fw::LogRings& rings, const std::string (&bus_names)[fw::kLogBusNames]) : rings_(rings) {
-  for (int i = 0; i < fw::kLogBusNames; ++i) names_[i] = bus_names[i];
+Logger::Logger(fw::LogRings& rings, const char* const (&bus_names)[fw::kLogBusNames]) : rings_(rings) {
+  for (int i = 0; i < fw::kLogBusNames; ++i) names_[i] = bus_names[i] ? bus_names[i] : "";
 }
 
 Logger::~Logger() { stop(); }
 
-bool Logger::open(const std::string& can_path, const std::string& csv_path, std::string& err) {
-  if (!can_path.empty()) {
-    can_ = std::fopen(can_path.c_str(), "w");
+bool Logger::open(const char* can_path, const char* csv_path, char* err, size_t err_cap) {
+  if (can_path) {
+    can_ = std::fopen(can_path, "w");
     if (!can_) {
-      err = "cannot write the CAN log " + can_path;
+      std::snprintf(err, err_cap, "cannot write the CAN log %s", can_path);
       return false;
     }
   }
-  if (!csv_path.empty()) {
-    csv_ = std::fopen(csv_path.c_str(), "w");
+  if (csv_path) {
+    csv_ = std::fopen(csv_path, "w");
     if (!csv_) {
-      err = "cannot write the CSV " + csv_path;
+      std::snprintf(err, err_cap, "cannot write the CSV %s", csv_path);
       return false;
     }
     std::fprintf(csv_, "tick,t,phase,safe,faults,jumps,p_est_x,p_est_y,p_est_z,v_est_x,v_est_y,v_est_z,"
@@ -38,15 +36,26 @@ bool Logger::open(const std::string& can_path, const std::string& csv_path, std:
   return true;
 }
 
-std::string Logger::start(int cpu) {
-  th_ = std::thread([this] { run(); });
-  if (cpu < 0) return "";
+void* Logger::entry(void* self) {
+  static_cast<Logger*>(self)->run();
+  return nullptr;
+}
+
+bool Logger::start(int cpu, char* warn, size_t warn_cap) {
+  if (pthread_create(&th_, nullptr, &Logger::entry, this) != 0) {
+    std::snprintf(warn, warn_cap, "warning: logger thread not started: no logs written");
+    return false;
+  }
+  started_ = true;
+  if (cpu < 0) return true;
   cpu_set_t set;
   CPU_ZERO(&set);
-  CPU_SET(cpu, &set);
-  if (pthread_setaffinity_np(th_.native_handle(), sizeof set, &set) != 0)
-    return "warning: logger thread not pinned to CPU " + std::to_string(cpu);
-  return "";
+  CPU_SET(size_t(cpu), &set);
+  if (pthread_setaffinity_np(th_, sizeof set, &set) != 0) {
+    std::snprintf(warn, warn_cap, "warning: logger thread not pinned to CPU %d", cpu);
+    return false;
+  }
+  return true;
 }
 
 bool Logger::drainOnce() {
@@ -61,7 +70,7 @@ bool Logger::drainOnce() {
     r.sec = uint64_t(ns / 1000000000LL);
     r.frac = uint32_t((ns % 1000000000LL) / 1000);
     r.frac_digits = 6;
-    canlog::setInterface(r, names_[f.bus >= 0 && f.bus < fw::kLogBusNames ? f.bus : 0].c_str());
+    canlog::setInterface(r, names_[f.bus >= 0 && f.bus < fw::kLogBusNames ? f.bus : 0]);
     r.frame = f.frame;
     r.direction = f.dir;
     const size_t n = canlog::formatCandumpLine(r, line, sizeof line);
@@ -95,13 +104,20 @@ void Logger::run() {
 }
 
 void Logger::stop() {
-  if (th_.joinable()) {
+  if (started_) {
     stop_.store(true, std::memory_order_release);
-    th_.join();
+    pthread_join(th_, nullptr);
+    started_ = false;
   }
   if (can_) std::fclose(can_);
   if (csv_) std::fclose(csv_);
   can_ = csv_ = nullptr;
 }
 
-}  // namespace omnileap::fwtool
+void startLogging(const Cli& cli, Logger& logger, const char* can_path, const char* csv_path, int cpu) {
+  char msg[256];
+  if (!logger.open(can_path, csv_path, msg, sizeof msg)) cli.fail("%s", msg);
+  if (!logger.start(cpu, msg, sizeof msg)) std::fprintf(stderr, "%s: %s\n", cli.prog(), msg);
+}
+
+}  // namespace omnileap::fwrt

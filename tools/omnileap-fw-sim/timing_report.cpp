@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace omnileap::fwtool {
+namespace omnileap::fwsim {
 
 int64_t histEdge(int i) {
   if (i < 0) return 0;
@@ -49,7 +49,7 @@ Summary summarize(std::vector<int64_t>& v, Histogram* h) {
 static double us(int64_t ns) { return double(ns) * 1e-3; }
 
 void printReport(const TimingReport& r) {
-  std::printf("omnileap-fw --timing: %llu ticks, %s, %s, config %s, clock %s\n", (unsigned long long)r.ticks,
+  std::printf("omnileap-fw-sim --timing: %llu ticks, %s, %s, config %s, clock %s\n", (unsigned long long)r.ticks,
               r.mode.c_str(), r.stress ? "other core loaded (--stress)" : "no extra load", r.config.c_str(),
               r.clock.c_str());
   if (!r.placement.empty()) std::printf("placement: %s\n", r.placement.c_str());
@@ -123,7 +123,7 @@ bool writeJson(const TimingReport& r, const std::string& path, std::string& err)
     err = "cannot write " + path;
     return false;
   }
-  std::fprintf(f, "{\n  \"tool\": \"omnileap-fw --timing\",\n  \"config\": \"%s\",\n  \"mode\": \"%s\",\n",
+  std::fprintf(f, "{\n  \"tool\": \"omnileap-fw-sim --timing\",\n  \"config\": \"%s\",\n  \"mode\": \"%s\",\n",
                r.config.c_str(), r.mode.c_str());
   std::fprintf(f, "  \"clock\": \"%s\",\n  \"stress\": %s,\n  \"ticks\": %llu,\n  \"stages\": {\n", r.clock.c_str(),
                r.stress ? "true" : "false", (unsigned long long)r.ticks);
@@ -188,4 +188,4 @@ std::vector<std::string> overBudget(const TimingReport& r) {
   return out;
 }
 
-}  // namespace omnileap::fwtool
+}  // namespace omnileap::fwsim

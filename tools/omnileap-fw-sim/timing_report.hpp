@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace omnileap::fwtool {
+namespace omnileap::fwsim {
 
 struct Summary {
   size_t n = 0;
@@ -77,4 +77,4 @@ bool writeJson(const TimingReport& r, const std::string& path, std::string& err)
 // Names of the stages whose max exceeded the budget.
 std::vector<std::string> overBudget(const TimingReport& r);
 
-}  // namespace omnileap::fwtool
+}  // namespace omnileap::fwsim

@@ -1,9 +1,9 @@
 #include "recorder.hpp"
 
-#include "describe.hpp"
+#include "firmware/runtime/describe.hpp"
 #include "platform/realtime.hpp"
 
-namespace omnileap::fwtool {
+namespace omnileap::fwsim {
 
 namespace {
 // A fixed piece of arithmetic (~1 us) timed after every tick, outside the
@@ -15,6 +15,28 @@ __attribute__((noinline)) double probeWork(double x) {
 }
 volatile double g_probe_sink = 1.0;
 }  // namespace
+
+uint64_t Recorder::setUp(const SimOptions& o, const fw::JumpProgram& program, fw::FirmwareApp* a, SimRig* r,
+                         platform::Clock* c, std::atomic<bool>* stop_flag) {
+  app = a;
+  emu = &r->emu;
+  clock = c;
+  program_size = program.size;
+  stop = stop_flag;
+  if (o.timing > 0) {
+    record = true;
+    restart_on_safe = true;
+    rig = r;
+    reserve(size_t(o.timing));
+    return uint64_t(o.timing);
+  }
+  if (o.run.ticks > 0) return uint64_t(o.run.ticks);
+  if (program.size > 0 && !program.repeat) {
+    stop_after_done_ticks = 1500;
+    return 0;
+  }
+  return program.size == 0 ? 3000 : 0;
+}
 
 void Recorder::reserve(size_t n) {
   for (auto& v : stage) v.reserve(n);
@@ -68,7 +90,10 @@ void Recorder::hook(void* p) {
   // put the model back on its feet and hand over again (counted). Before the
   // model step, so the replies the firmware reads next are of the new pose.
   if (r->restart_on_safe && r->app->supervisor().safe() && r->rig) {
-    if (r->safe_log.size() < 20) r->safe_log.push_back(describeSafe(*r->app));
+    if (r->safe_log.size() < 20) {
+      char why[fwrt::kDescribeCap];
+      r->safe_log.push_back(fwrt::describeSafe(*r->app, why, sizeof why));
+    }
     r->rig->sim.resetStanding();
     r->app->restart();
   }
@@ -134,4 +159,4 @@ void Recorder::fillReport(TimingReport& r) {
   }
 }
 
-}  // namespace omnileap::fwtool
+}  // namespace omnileap::fwsim

@@ -1,4 +1,4 @@
-// What omnileap-fw does after every firmware tick, outside every stage's
+// What omnileap-fw-sim does after every firmware tick, outside every stage's
 // measurement (fw::LoopHooks::after_tick): for --timing, record each stage's
 // cost, the tick, its jitter, the probe and the controller stages by jump
 // phase; restart the hand-over after a fall of the model; step the built-in
@@ -18,9 +18,10 @@
 #include "hil/emulator/inproc_robot.hpp"
 #include "platform/clock.hpp"
 #include "platform/rt_throttle.hpp"
+#include "options.hpp"
 #include "timing_report.hpp"
 
-namespace omnileap::fwtool {
+namespace omnileap::fwsim {
 
 // The built-in model on the far ends of five in-process links.
 using SimRig = hil::InProcRobot;
@@ -53,6 +54,11 @@ struct Recorder {
   std::vector<std::string> safe_log;  // causes of the safe states that led to a restart (first 20)
   SimRig* rig = nullptr;
 
+  // Wires the recorder for a run of `o` and returns the ticks to run (0:
+  // until *stop, which the hook sets once a --sim program is done). --timing
+  // records (samples reserved here, before the run) and restarts after a fall.
+  uint64_t setUp(const SimOptions& o, const fw::JumpProgram& program, fw::FirmwareApp* a, SimRig* r,
+                 platform::Clock* c, std::atomic<bool>* stop_flag);
   void reserve(size_t n);
   // fw::LoopHooks::after_tick (ctx = this Recorder).
   static void hook(void* p);
@@ -60,4 +66,4 @@ struct Recorder {
   void fillReport(TimingReport& r);
 };
 
-}  // namespace omnileap::fwtool
+}  // namespace omnileap::fwsim

@@ -4,12 +4,12 @@
 # the other core loaded, written as JSON plus a gnuplot PNG of the per-stage
 # latency histograms.
 #
-#   tools/omnileap-fw/timing_report.sh [--ticks N] [--paced-ticks N] [--out DIR] [--bin FILE]
+#   tools/omnileap-fw-sim/timing_report.sh [--ticks N] [--paced-ticks N] [--out DIR] [--bin FILE]
 #
 #   --ticks N        ticks of the back-to-back run (default 1000000)
 #   --paced-ticks N  ticks of the paced run at 1 kHz (default 60000 = 1 minute)
 #   --out DIR        output directory (default build/timing)
-#   --bin FILE       the binary (default build/bin/omnileap-fw, built with make if missing)
+#   --bin FILE       the binary (default build/bin/omnileap-fw-sim, built with make if missing)
 #
 # Writes DIR/{stress,paced}.{json,txt,png} and DIR/{stress,paced}.dat (the
 # histograms as columns). Run it from the repository root on a quiet machine
@@ -18,7 +18,7 @@
 # still written), 1 on any other failure, 2 on bad usage.
 set -u
 usage() { sed -n 2,18p "$0" | sed 's/^# \{0,1\}//'; }
-ticks=1000000; paced=60000; out=build/timing; bin=build/bin/omnileap-fw
+ticks=1000000; paced=60000; out=build/timing; bin=build/bin/omnileap-fw-sim
 while [ $# -gt 0 ]; do
   case "$1" in
     --help|-h) usage; exit 0 ;;
@@ -48,7 +48,7 @@ run() {  # name, args...
   case $rc in
     0) ;;
     3) echo "timing_report.sh: $name: a stage's max exceeded its budget (exit 3)" >&2; worst=3 ;;
-    *) echo "timing_report.sh: $name: omnileap-fw exited $rc" >&2; exit 1 ;;
+    *) echo "timing_report.sh: $name: omnileap-fw-sim exited $rc" >&2; exit 1 ;;
   esac
   python3 - "$out/$name.json" "$out/$name.dat" <<'PY' || exit 1
 import json, sys
@@ -74,7 +74,7 @@ PY
     gnuplot <<GP || echo "timing_report.sh: gnuplot failed for $name" >&2
 set terminal pngcairo size 1200,700 noenhanced
 set output '$out/$name.png'
-set title "omnileap-fw $* : per-stage latency histogram"
+set title "omnileap-fw-sim $* : per-stage latency histogram"
 set logscale xy
 set xlabel 'stage run time (us), bins of 2^(1/4)'
 set ylabel 'runs'

@@ -1,0 +1,70 @@
+#include "firmware/runtime/cli.hpp"
+
+#include <cerrno>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace omnileap::fwrt {
+
+void Cli::usageError(const char* fmt, ...) const {
+  std::fprintf(stderr, "%s: ", prog_);
+  va_list ap;
+  va_start(ap, fmt);
+  std::vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  std::fprintf(stderr, " (try --help)\n");
+  std::exit(2);
+}
+
+void Cli::fail(const char* fmt, ...) const {
+  std::fprintf(stderr, "%s: ", prog_);
+  va_list ap;
+  va_start(ap, fmt);
+  std::vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  std::fprintf(stderr, "\n");
+  std::exit(1);
+}
+
+const char* Cli::value(int& i) const {
+  if (i + 1 >= argc_) usageError("%s needs a value", argv_[i]);
+  return argv_[++i];
+}
+
+long long Cli::count(const char* opt, const char* v, long long lo, long long hi) const {
+  char* end = nullptr;
+  errno = 0;
+  const long long n = std::strtoll(v, &end, 10);
+  if (!*v || *end || errno || n < lo || n > hi)
+    usageError("%s takes a whole number from %lld to %lld, not '%s'", opt, lo, hi, v);
+  return n;
+}
+
+double Cli::real(const char* opt, const char* v, double lo, double hi) const {
+  char* end = nullptr;
+  const double x = std::strtod(v, &end);
+  // %f: the same text as std::to_string(double) gave in the tools' messages.
+  if (!*v || *end || !(x >= lo && x <= hi)) usageError("%s takes a number from %f to %f, not '%s'", opt, lo, hi, v);
+  return x;
+}
+
+void splitList(const char* s, NameList& out) {
+  out = NameList{};
+  for (;;) {
+    const char* comma = std::strchr(s, ',');
+    const size_t n = comma ? size_t(comma - s) : std::strlen(s);
+    if (out.size < NameList::kMax) {
+      const size_t keep = n < NameList::kNameCap - 1 ? n : NameList::kNameCap - 1;
+      if (keep < n) out.too_long = true;
+      std::memcpy(out.names[out.size], s, keep);
+      out.names[out.size][keep] = '\0';
+    }
+    ++out.size;
+    if (!comma) break;
+    s = comma + 1;
+  }
+}
+
+}  // namespace omnileap::fwrt

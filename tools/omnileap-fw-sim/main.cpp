@@ -1,0 +1,85 @@
+// omnileap-fw-sim: the robot firmware (the firmware/ libraries of the robot
+// binary omnileap-fw) on the host against the built-in model (hil/emulator
+// over five in-process CAN links), for runs of a jump program (--sim) and
+// for --timing, which measures every stage of the full pipeline (recorder,
+// timing_report). The model is stepped after every tick, outside the
+// firmware's stages (Recorder::hook). Options: options.cpp.
+#include <signal.h>
+
+#include <atomic>
+#include <memory>
+
+#include "firmware/app/firmware_app.hpp"
+#include "firmware/runtime/clock_choice.hpp"
+#include "firmware/runtime/control_thread.hpp"
+#include "firmware/runtime/logger.hpp"
+#include "firmware/runtime/run_summary.hpp"
+#include "options.hpp"
+#include "recorder.hpp"
+#include "timing_run.hpp"
+
+using namespace omnileap;
+using namespace omnileap::fwsim;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop.store(true); }
+
+const char* const kSimNames[fw::kLogBusNames] = {"sim0", "sim1", "sim2", "sim3", "sim4"};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const fwrt::Cli cli("omnileap-fw-sim", argc, argv);
+  const SimOptions o = parseSimArgs(cli);
+  const fwrt::RunOptions& ro = o.run;
+  const bool timing = o.timing > 0;
+
+  fw::JumpProgram program;
+  loadSimProgram(cli, o, program);
+  auto rig = std::make_unique<SimRig>();
+  can::CanBus* buses[fw::kIoBuses];
+  for (int b = 0; b < fw::kIoBuses; ++b) buses[b] = rig->fw_side[b];
+  fwrt::ClockChoice clocks;
+  clocks.choose(ro.tsc, cli.prog());
+
+  static fw::LogRings rings;  // ~1.5 MB, static: never on the heap of the loop
+  // The built-in model starts standing (settled on its feet), not lying
+  // folded like the real robot: the full 200 ms zero-torque hold would let
+  // it collapse until the knees pass their 2.8 rad limit and the start-up
+  // refuses the posture. A 5-tick hold still reads the posture; the
+  // stand-up and settle run as on the robot.
+  const fw::AppConfig cfg = fwrt::appConfig(cli, ro, program, &rings, 5);
+  fwrt::Logger logger(rings, kSimNames);
+  if (ro.logging()) fwrt::startLogging(cli, logger, ro.log_can, ro.log_csv, ro.no_rt ? -1 : fwrt::otherCpu(ro.cpu));
+  auto app = std::make_unique<fw::FirmwareApp>(buses, clocks.clock(), cfg);
+
+  const bool paced = timing ? o.paced : !o.fast;
+  signal(SIGINT, onSignal);
+  signal(SIGTERM, onSignal);
+  Recorder rec;
+  const uint64_t ticks = rec.setUp(o, program, app.get(), rig.get(), &clocks.clock(), &g_stop);
+  auto run = std::make_unique<fwrt::ControlRun>();
+  fwrt::configureControl(*run, cli.prog(), ro, *app, clocks.clock(), ticks, paced, &g_stop);
+  run->hooks.after_tick = &Recorder::hook;
+  run->hooks.ctx = &rec;
+  HostRun host(o, rec, paced);
+  host.start(*run);
+  const int64_t t0 = platform::monotonicNs();
+  pthread_t control;
+  if (!fwrt::startControl(*run, &control)) cli.fail("cannot start the control thread");
+  host.watch(*run, ticks);
+  fwrt::joinControl(control);
+  const double wall_s = double(platform::monotonicNs() - t0) * 1e-9;
+  host.finish(*run);
+  if (ro.logging()) logger.stop();
+
+  const int rc = fwrt::reportOutcome(cli.prog(), *app, !timing);
+  if (ro.logging()) fwrt::printLogCounts(logger, rings);
+  if (!timing) {
+    fwrt::printRunSummary(cli.prog(), *app, run->ran, wall_s, ro.tick_us > 0, ro.no_overrun_safe);
+    return rc;
+  }
+  return host.report(*app, *run, clocks.name(), rc);
+}
