@@ -40,7 +40,7 @@ struct TimingParams {
 };
 
 // Budgets are allowances for the code's own worst case, with room, not the
-// VM's preemption spikes. Measured (omnileap-fw --timing 1000000 --stress,
+// VM's preemption spikes. Measured (omnileap-fw-sim --timing 1000000 --stress,
 // SCHED_FIFO 80, pinned, other core loaded, shared VM at load ~11): median /
 // p99.9 can_rx 0.39 / 4.9 us, estimate 0.34 / 4.1 us (Kalman filter), plan
 // 0.04 / 1.4 us (the min-jerk solve at PUSH entry is in its tail), control

@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# omnileap-fw command line: --help, a short --timing run against the built-in
-# model writing JSON with the required keys, bad options, and a SocketCAN
-# interface that does not exist on this host.
+# The firmware binaries' command lines. The robot binary omnileap-fw: --help,
+# bad options (exit 2, a message naming the option), a SocketCAN interface
+# and an SLCAN adapter that do not exist on this host (exit 1, named). The
+# host tool omnileap-fw-sim: --help, a short --timing run against the
+# built-in model writing JSON with the required keys, bad options, and the
+# announcements of a slowed wall tick and of a counted overrun policy.
 set -u
-BIN=${OMNILEAP_BIN:-build/bin}/omnileap-fw
-if [ ! -x "$BIN" ]; then
-  echo "omnileap_fw_cli: $BIN not built"; exit 1
-fi
+FW=${OMNILEAP_BIN:-build/bin}/omnileap-fw
+BIN=${OMNILEAP_BIN:-build/bin}/omnileap-fw-sim
+for b in "$FW" "$BIN"; do
+  [ -x "$b" ] || { echo "omnileap_fw_cli: $b not built"; exit 1; }
+done
 if ! command -v python3 >/dev/null; then
   echo "python3 not found: cannot check the JSON"; exit 77
 fi
@@ -14,11 +18,34 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
-# --help: exit 0, names the bus options and --timing.
-out=$("$BIN" --help) || fail "--help exited non-zero"
-for w in --sim --can --slcan --program --timing --paced --stress --json --log-can --log-csv; do
-  grep -q -- "$w" <<<"$out" || fail "--help does not mention $w"
+# --help: exit 0; the robot binary names its bus, program, run-length and
+# logging options, the host tool the model and timing options.
+out=$("$FW" --help) || fail "omnileap-fw --help exited non-zero"
+for w in --can --slcan --program --ticks --tick-us --no-overrun-safe --startup-hold --log-can --log-csv --priority --no-rt "Exit status"; do
+  grep -q -- "$w" <<<"$out" || fail "omnileap-fw --help does not mention $w"
 done
+out=$("$BIN" --help) || fail "omnileap-fw-sim --help exited non-zero"
+for w in --sim --program --fast --timing --paced --stress --json --log-can --log-csv --tick-us "Exit status"; do
+  grep -q -- "$w" <<<"$out" || fail "omnileap-fw-sim --help does not mention $w"
+done
+
+# Robot binary, bad usage: exit 2 with a message. Host-only options are
+# refused by name (the robot binary links no model).
+for args in "" "--bogus" "--can" "--sim" "--timing 10" "--can vcan0 --slcan /dev/null" "--can a,b,c,d,e,f" \
+    "--can vcan0,,vcan2" "--can vcan0 --tick-us 999" "--can vcan0 --program 0:abc" "--can vcan0 --dwell 99"; do
+  # shellcheck disable=SC2086
+  "$FW" $args >"$tmp/o" 2>"$tmp/e"; rc=$?
+  [ $rc -eq 2 ] || fail "omnileap-fw '$args' exited $rc, not 2"
+  [ -s "$tmp/e" ] || fail "omnileap-fw '$args' printed no message"
+done
+"$FW" --bogus 2>&1 | grep -q "^omnileap-fw: unknown option '--bogus' (try --help)$" || fail "omnileap-fw --bogus message"
+"$FW" --sim 2>&1 | grep -q "omnileap-fw-sim" || fail "omnileap-fw --sim does not point to omnileap-fw-sim"
+"$FW" --can vcan0 --program "0:abc" 2>&1 | grep -q "jump 1" || fail "omnileap-fw --program message does not name the jump"
+"$FW" --can a,b,c,d,e,f 2>&1 | grep -q "at most 5 buses" || fail "omnileap-fw: too many buses message"
+# An SLCAN adapter that does not exist: exit 1, named.
+"$FW" --slcan "$tmp/no-such-tty" --ticks 10 >"$tmp/o" 2>"$tmp/e"; rc=$?
+[ $rc -eq 1 ] || fail "omnileap-fw --slcan <missing> exited $rc, not 1"
+grep -q "no-such-tty (bus 0)" "$tmp/e" || { cat "$tmp/e"; fail "--slcan message does not name the device and bus"; }
 
 # --timing 3000 --sim --json: a JSON with the required keys. The exit status
 # is 0 or 3 (3 = a stage's max exceeded its budget, which a loaded shared
@@ -69,12 +96,13 @@ over = any(s["max_ns"] > s["budget_ns"] for s in j["stages"].values())
 assert (rc == 3) == over, (rc, over)
 PY
 
-# Bad options: non-zero with a message.
+# Host tool, bad usage: exit 2 with a message.
 for args in "--bogus" "--timing" "--timing abc --sim" "--sim --program 0:abc" "--sim --can vcan0" "" "--sim --paced" \
     "--timing 10 --tick-us 4000" "--sim --fast --tick-us 4000" "--sim --tick-us 999" "--sim --tick-us" "--timing 10 --no-overrun-safe"; do
   # shellcheck disable=SC2086
-  "$BIN" $args >"$tmp/o" 2>"$tmp/e" && fail "'$args' exited 0"
-  [ -s "$tmp/e" ] || fail "'$args' printed no message"
+  "$BIN" $args >"$tmp/o" 2>"$tmp/e"; rc=$?
+  [ $rc -eq 2 ] || fail "omnileap-fw-sim '$args' exited $rc, not 2"
+  [ -s "$tmp/e" ] || fail "omnileap-fw-sim '$args' printed no message"
 done
 "$BIN" --bogus 2>&1 | grep -q "unknown option '--bogus'" || fail "--bogus message"
 "$BIN" --sim --program "0:abc" 2>&1 | grep -q "jump 1" || fail "--program message does not name the jump"
@@ -83,12 +111,12 @@ done
 # --tick-us: a slower wall tick is announced at the start and in the summary
 # (50 ticks of 2 ms: 1 ms of robot time each, still in start-up).
 "$BIN" --sim --ticks 50 --tick-us 2000 --no-rt >"$tmp/o" 2>"$tmp/e" || { cat "$tmp/e"; fail "--sim --tick-us 2000 exited non-zero"; }
-head -1 "$tmp/o" | grep -q "^omnileap-fw: wall tick 2000 us: every tick is still 1000 us of robot time" || fail "--tick-us not announced first"
-grep -q "^omnileap-fw: 50 ticks, mode startup, .*tick 2000 us (slowed, --tick-us)" "$tmp/o" || fail "--tick-us summary"
+head -1 "$tmp/o" | grep -q "^omnileap-fw-sim: wall tick 2000 us: every tick is still 1000 us of robot time" || fail "--tick-us not announced first"
+grep -q "^omnileap-fw-sim: 50 ticks, mode startup, .*tick 2000 us (slowed, --tick-us)" "$tmp/o" || fail "--tick-us summary"
 grep -q "safe state never" "$tmp/o" || fail "summary does not say the safe state was never entered"
 "$BIN" --sim --ticks 20 --no-overrun-safe --no-rt >"$tmp/o" 2>"$tmp/e" || { cat "$tmp/e"; fail "--sim --no-overrun-safe exited non-zero"; }
-head -1 "$tmp/o" | grep -q "^omnileap-fw: --no-overrun-safe: " || fail "--no-overrun-safe not announced first"
-grep -q "^omnileap-fw: overrun policy off: it would have forced the safe state [0-9]* times; overruns: can_rx " "$tmp/o" \
+head -1 "$tmp/o" | grep -q "^omnileap-fw-sim: --no-overrun-safe: " || fail "--no-overrun-safe not announced first"
+grep -q "^omnileap-fw-sim: overrun policy off: it would have forced the safe state [0-9]* times; overruns: can_rx " "$tmp/o" \
   || fail "--no-overrun-safe: no overrun report at the end"
 
 # The robot emulator's command line (tools/omnileap-robot-emu), when built.
@@ -120,6 +148,7 @@ fi
 if ip link show vcan0 >/dev/null 2>&1; then
   echo "vcan0 exists on this host: cannot check the missing-interface message"; exit 77
 fi
-"$BIN" --can vcan0 --ticks 10 >"$tmp/o" 2>"$tmp/e" && fail "--can vcan0 exited 0"
+"$FW" --can vcan0 --ticks 10 >"$tmp/o" 2>"$tmp/e"; rc=$?
+[ $rc -eq 1 ] || fail "omnileap-fw --can vcan0 exited $rc, not 1"
 grep -q "vcan0" "$tmp/e" || { cat "$tmp/e"; fail "--can vcan0 message does not name vcan0"; }
 echo "omnileap_fw_cli: ok"

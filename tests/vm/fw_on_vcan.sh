@@ -28,7 +28,7 @@
 # The two binaries are built static for a generic x86-64 CPU (TCG has no
 # AVX-512) into build/vm-fw/. The firmware runs with --no-rt in the VM (TCG
 # timing is not the robot's; real-time figures come from the host, see
-# tools/omnileap-fw/timing_report.sh). Exit 0 = pass, 1 = fail, 2 = usage,
+# tools/omnileap-fw-sim/timing_report.sh). Exit 0 = pass, 1 = fail, 2 = usage,
 # 77 = skipped (qemu/busybox/kernel missing; reason on the last line).
 set -u
 ticks=4000
@@ -56,7 +56,7 @@ t_start=$(date +%s)
 
 # ---- static binaries for a generic CPU (objects cached in build/vm-fw/obj)
 flags="-std=c++17 -O2 -march=x86-64-v2 -DNDEBUG -I. -Ilinker-free-config -Ilinker-free-config/mini_cheetah -isystem /usr/include/eigen3 -DEIGEN_RUNTIME_NO_MALLOC -fno-exceptions -fno-rtti"
-srcs=$(for d in $(cat tools/omnileap-fw/LIBS tools/omnileap-robot-emu/LIBS); do ls $d/*.cpp 2>/dev/null; done | sort -u)
+srcs=$(for d in $(cat firmware/main/LIBS tools/omnileap-robot-emu/LIBS); do ls $d/*.cpp 2>/dev/null; done | sort -u)
 : > "$w/build.log"
 # An object is rebuilt when its source or a header it includes (its .d file,
 # from -MMD; made with -MM for objects that have none) is newer than it.
@@ -77,7 +77,7 @@ export w flags
 echo "$srcs" | xargs -P 2 -n 1 bash -c 'build_one "$1"' _ >>"$w/build.log" 2>&1 \
   || { tail -30 "$w/build.log"; echo "static build of the libraries failed"; exit 1; }
 objs=$(for s in $srcs; do echo "$w/obj/$(echo $s | tr / _).o"; done)
-g++ $flags -fexceptions -frtti -static tools/omnileap-fw/*.cpp $objs -o "$w/omnileap-fw" -lpthread 2>>"$w/build.log" \
+g++ $flags -static firmware/main/*.cpp $objs -o "$w/omnileap-fw" -lpthread 2>>"$w/build.log" \
   || { tail -30 "$w/build.log"; echo "link of omnileap-fw failed"; exit 1; }
 g++ $flags -static tools/omnileap-robot-emu/*.cpp $objs -o "$w/omnileap-robot-emu" -lpthread -lutil 2>>"$w/build.log" \
   || { tail -30 "$w/build.log"; echo "link of omnileap-robot-emu failed"; exit 1; }

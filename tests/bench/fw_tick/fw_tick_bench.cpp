@@ -47,7 +47,7 @@ fw::AppConfig eightDirections() {
   cfg.program.repeat = true;
   cfg.program.dwell_s = 0.3;
   // The model starts standing, not folded: a long zero-torque hold would let
-  // it collapse (omnileap-fw --sim does the same).
+  // it collapse (omnileap-fw-sim --sim does the same).
   cfg.startup.hold_ticks = 5;
   return cfg;
 }

@@ -1,7 +1,7 @@
 // Zero heap allocations in the whole firmware tick: this binary replaces the
 // global operator new/delete and malloc/calloc/realloc/free with counting
 // versions (the pattern of tests/unit/alloc), builds the firmware exactly as
-// omnileap-fw --sim does (FirmwareApp on five in-process CAN buses, its
+// omnileap-fw-sim --sim does (FirmwareApp on five in-process CAN buses, its
 // start-up sequence, the
 // built-in model behind hil/emulator, the traffic/CSV log rings), and runs
 // 10,000 ticks of every stage (can_rx, estimate, plan, control, safety, can_tx, log,
@@ -76,7 +76,7 @@ TEST(FirmwareAlloc, TenThousandFirmwareTicksWithJumps) {
   cfg.program.repeat = true;
   cfg.program.dwell_s = 0.3;
   cfg.rings = &rig.rings;
-  cfg.startup.hold_ticks = 5;  // the model starts standing (as omnileap-fw --sim)
+  cfg.startup.hold_ticks = 5;  // the model starts standing (as omnileap-fw-sim --sim)
   static fw::FirmwareApp app(rig.robot.fw_side, rig.clock, cfg);
   Hook hook{&rig, &app};
   fw::LoopHooks hooks;

@@ -64,7 +64,7 @@ struct FwRun {
     fw::AppConfig cfg;
     char err[128];
     EXPECT_TRUE(fw::parseJumpProgram("0:0.1", cfg.program, err, sizeof err)) << err;
-    cfg.startup.hold_ticks = 5;  // the model starts standing (as omnileap-fw --sim)
+    cfg.startup.hold_ticks = 5;  // the model starts standing (as omnileap-fw-sim --sim)
     cfg.wall_period_ns = wall_period_ns;
     app = std::make_unique<fw::FirmwareApp>(fw_side, clock, cfg);
   }
