@@ -19,7 +19,8 @@
 #   build/bench/                            benchmark binaries and results
 #
 # A "module" is one directory with .cpp files under control/, drivers/,
-# hil/, firmware/ or platform/; it becomes one static library. Tools
+# hil/, firmware/ or platform/; it becomes one static library (but
+# firmware/main/, the robot binary's main: build/bin/omnileap-fw). Tools
 # (tools/<name>/) and test groups (tests/unit/<group>/, tests/bench/<name>/)
 # list the modules they link in a file named LIBS, so one broken module does
 # not stop the others from building.
