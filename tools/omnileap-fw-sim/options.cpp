@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 namespace omnileap::fwsim {
 
@@ -26,8 +27,9 @@ const char* const kUsageTicks = R"(Run length:
   --fast                  back to back instead of at the real 1 kHz
 )";
 
-const char* const kUsageTail = R"(  (--tick-us and --no-overrun-safe: not with --timing; --tick-us not with --fast)
-Timing:
+const char* const kUsageRunNote = "  (--tick-us and --no-overrun-safe: not with --timing; --tick-us not with --fast)\n";
+
+const char* const kUsageTiming = R"(Timing:
   --timing N              run N ticks of the full pipeline with jumps repeated against the
                           built-in model; print per stage budget, min, median, p99, p99.9,
                           max, margin; exit 3 if any stage's max exceeds its budget
@@ -38,10 +40,12 @@ Timing:
   --stress                a busy thread pinned to the other core while measuring
                           (progress on stderr every 10 % for runs of 10000 ticks or more)
   --json FILE             write the timing report as JSON
-Exit status: 0 ok, 1 runtime failure (start-up, safe state), 2 bad usage, 3 over budget.
 )";
 
-bool is(const char* a, const char* b) { return std::string(a) == b; }
+const char* const kUsageTail = R"(Exit status: 0 ok, 1 runtime failure (start-up, safe state), 2 bad usage, 3 over budget.
+)";
+
+bool is(const char* a, const char* b) { return std::strcmp(a, b) == 0; }
 
 }  // namespace
 
@@ -51,8 +55,8 @@ SimOptions parseSimArgs(const fwrt::Cli& cli) {
   for (int i = 1; i < cli.argc(); ++i) {
     const char* a = cli.arg(i);
     if (is(a, "--help") || is(a, "-h")) {
-      for (const char* s : {kUsageHead, fwrt::kUsageProgram, kUsageTicks, fwrt::kUsageRunLength, fwrt::kUsageLogging,
-                            fwrt::kUsageRealtime, kUsageTail})
+      for (const char* s : {kUsageHead, fwrt::kUsageProgram, kUsageTicks, fwrt::kUsageRunLength, kUsageRunNote,
+                            fwrt::kUsageLogging, kUsageTiming, fwrt::kUsageRealtime, kUsageTail})
         std::fputs(s, stdout);
       std::exit(0);
     } else if (is(a, "--sim")) {
