@@ -64,7 +64,7 @@ out=$(echo "1 0 3 -1" | "$bin")
   { echo "FAIL: stdin x = 1/3 gave '$out'"; fail=1; }
 
 # Unsupported size: message, non-zero exit.
-python3 -c "n=30; print(n, 0, ' '.join('1' if i==j else '0' for i in range(n) for j in range(n)), ' '.join(['0']*n))" |
+awk 'BEGIN { n = 30; printf "%d 0", n; for (i = 0; i < n * n; i++) printf " %d", i % (n + 1) == 0; for (i = 0; i < n; i++) printf " 0"; print "" }' |
   "$bin" >"$tmp/out" 2>"$tmp/err"
 rc=$?
 [ $rc -eq 1 ] && grep -q 'not supported' "$tmp/err" || { echo "FAIL: n=30 gave exit $rc: $(cat "$tmp/err")"; fail=1; }
@@ -79,9 +79,8 @@ out=$(echo "3 3  1 0 0 0 1 0 0 0 1  -1 -1 -1  1 0 0 0 1 0 0 0 1  -inf -inf -inf 
 # --warm on a smooth trajectory (each problem warm-started from the previous
 # answer) prints the answers of the cold solves: statuses equal, numbers
 # within 1e-9 (relative to 1 + |value|).
-gen=""
-for g in ../shared/qpbench/gen_vmc_qp.py /work/shared/qpbench/gen_vmc_qp.py; do [ -f "$g" ] && { gen=$g; break; }; done
-if [ -n "$gen" ] && python3 "$gen" --mode traj --count 300 --seed 5 --out "$tmp/traj.txt" >/dev/null 2>&1; then
+gen=${OMNILEAP_BIN:-build/bin}/qp-gen
+if [ -x "$gen" ] && "$gen" --mode traj --count 300 --seed 5 --out "$tmp/traj.txt"; then
   "$bin" "$tmp/traj.txt" >"$tmp/cold.out" && "$bin" --warm "$tmp/traj.txt" >"$tmp/warm.out" ||
     { echo "FAIL: qp-solve on the trajectory file"; fail=1; }
   [ "$(wc -l <"$tmp/warm.out")" -eq 300 ] || { echo "FAIL: --warm gave $(wc -l <"$tmp/warm.out") lines, want 300"; fail=1; }
@@ -92,7 +91,7 @@ if [ -n "$gen" ] && python3 "$gen" --mode traj --count 300 --seed 5 --out "$tmp/
         if (d > 1e-9 * (1 + a)) { print "line " NR " field " i ": " c[i] " vs " w[i]; bad = 1 } }
     } END { exit bad }' || { echo "FAIL: --warm answers differ from the cold ones"; fail=1; }
 else
-  echo "note: gen_vmc_qp.py not found, --warm trajectory check not run"
+  echo "FAIL: $gen missing or failed: no trajectory for the --warm check"; fail=1
 fi
 "$bin" --warm --max-iter 5 </dev/null || { echo "FAIL: --warm with empty input"; fail=1; }
 

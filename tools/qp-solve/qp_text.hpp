@@ -1,4 +1,4 @@
-// Text form of a QP, one problem per line (the qpbench format):
+// Text form of a QP, one problem per line (the format qp-gen writes):
 //   n m  H (n*n, row major)  g (n)  A (m*n, row major)  lb (m)  ub (m)
 // whitespace separated; "inf" / "-inf" allowed (parsed with strtod, which
 // accepts them, unlike istream >>). Used by qp-solve and the QP benchmark.

@@ -1,5 +1,5 @@
-// Benchmark of the fixed-size QP solver on the qpbench VMC instances
-// (build/bench/vmc_iid.txt, made by tests/bench/qp/rules.mk):
+// Benchmark of the fixed-size QP solver on the VMC instances of qp-gen
+// (build/bench/vmc_iid.txt, made by tools/qp-gen/rules.mk):
 //   qp_solve       cold solve of one instance, including the copy from the
 //                  file's dense row-major arrays into QpProblem<12, 20>
 //   qp_convert     the copy alone (callgrind figure only)
