@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # omnileap-fw on real SocketCAN (vcan) inside a small QEMU VM, for hosts whose
-# kernel has no CAN (recipe: /work/shared/notes/vcan-vm.md; boot block shared
-# with tests/unit/can_bus/run_in_vm.sh in tests/vm/vm_lib.sh). In the VM: five
+# kernel has no CAN (the recipe and the boot block, shared with
+# tests/unit/can_bus/run_in_vm.sh, are in tests/vm/vm_lib.sh). In the VM: five
 # vcan interfaces, omnileap-robot-emu --can vcan0..vcan4 --lockstep (the
 # built-in model behind emulated motor boards + IMU, one 1 ms model tick per
 # command set, so TCG's slowness cannot starve the firmware of replies) and

@@ -1,6 +1,12 @@
 # Shared boot block of the QEMU/vcan scripts (tests/vm/fw_on_vcan.sh,
-# tests/unit/can_bus/run_in_vm.sh); sourced, not run. Recipe and why TCG:
-# /work/shared/notes/vcan-vm.md. Every function returns non-zero (after a
+# tests/unit/can_bus/run_in_vm.sh); sourced, not run. The recipe: hosts whose
+# kernel is built without SocketCAN (socket(PF_CAN) fails with EAFNOSUPPORT,
+# no vcan link type) boot Debian's PREEMPT_RT kernel, fetched with
+# apt-get download and unpacked, under QEMU with TCG (a KVM guest hangs at
+# "Booting from ROM" on such hosts) from a busybox initramfs that loads
+# can, can-raw, can-dev and vcan, creates the vcan links, runs static
+# binaries, prints a marker line and powers off. TCG is exact for behaviour
+# but slow: timing figures come from the host. Every function returns non-zero (after a
 # one-line message) instead of exiting, except vm_need_tools and
 # vm_fetch_kernel, which exit 77 (skipped) like the scripts themselves.
 #

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the can_bus and slcan unit tests on real SocketCAN (vcan) inside a
-# small QEMU VM, for hosts whose kernel has no CAN (recipe:
-# /work/shared/notes/vcan-vm.md; the boot block is tests/vm/vm_lib.sh). Not
+# small QEMU VM, for hosts whose kernel has no CAN (the recipe and the boot
+# block are in tests/vm/vm_lib.sh). Not
 # part of "make test" (it takes ~1 min under TCG); run it by hand from the
 # repository root:
 #
