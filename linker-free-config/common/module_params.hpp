@@ -1,7 +1,10 @@
 // Per-module parameter files. Each module of control/, drivers/, hil/ and
 // firmware/ that needs tuned numbers owns one header here: its types and the
-// Mini Cheetah defaults. A robot config may override any of them in its own
-// omnileap_config.hpp.
+// Mini Cheetah values. These values are the same for every robot config: a
+// config's omnileap_config.hpp cannot override one (defining, say, kTiming
+// again would be a redefinition). Values that differ per robot are the
+// config's own (kRobot, kVmc, kProtocol, ... in omnileap_config.hpp); to vary
+// a module parameter per robot, move it there the same way.
 #pragma once
 
 #include "common/planner_params.hpp"

@@ -18,9 +18,9 @@ struct TimingParams {
   int64_t period_ns;            // the tick (1 kHz)
   int64_t margin_ns;            // kept free in every tick (model step, OS, logging thread wake-ups)
   // Per-stage budgets (ns), one per JumpController stage: "estimate" = input
-  // guard + state estimator, "plan" = the jump program + phase schedule + the
-  // min-jerk solve at PUSH entry, "control" = WBC (500 Hz, every 2nd tick) /
-  // VMC / flight PD / damping.
+  // guard + StateEstimator (control/estimator/state_estimator.hpp), "plan" =
+  // the jump program + phase schedule + the min-jerk solve at PUSH entry,
+  // "control" = WBC (500 Hz, every 2nd tick) / VMC / flight PD / damping.
   int64_t can_rx_budget_ns;
   int64_t estimate_budget_ns;
   int64_t plan_budget_ns;
@@ -42,10 +42,11 @@ struct TimingParams {
 // Budgets are allowances for the code's own worst case, with room, not the
 // VM's preemption spikes. Measured (omnileap-fw --timing 1000000 --stress,
 // SCHED_FIFO 80, pinned, other core loaded, shared VM at load ~11): median /
-// p99.9 can_rx 0.39 / 4.9 us, estimate 0.34 / 4.1 us (Kalman filter), plan
-// 0.04 / 1.4 us (the min-jerk solve at PUSH entry is in its tail), control
-// 1.2 / 31 us (5.9 us median on the 500 Hz WBC ticks), safety 0.14 / 0.8 us,
-// can_tx 0.47 / 5.1 us, log 0.04 / 0.2 us. Every stage's max on that
+// p99.9 can_rx 0.39 / 4.9 us, estimate 0.34 / 4.1 us (input guard +
+// StateEstimator; the Kalman filter is not in the loop), plan 0.04 / 1.4 us
+// (the min-jerk solve at PUSH entry is in its tail), control 1.2 / 31 us
+// (5.9 us median on the 500 Hz WBC ticks), safety 0.14 / 0.8 us, can_tx
+// 0.47 / 5.1 us, log 0.04 / 0.2 us. Every stage's max on that
 // machine (136-611 us) comes from the VM (the same spikes hit a fixed
 // 0.5 us probe; firmware/README.md), so the budgets were not raised to
 // cover them. They sum to 700 us per tick, 300 us kept free for the model,
