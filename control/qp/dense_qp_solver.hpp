@@ -28,8 +28,13 @@
 
 // The 4-double vector type below is passed only between always_inline
 // helpers, so the ABI note GCC gives for it on targets without AVX is moot.
-// GCC reports it where the templates are instantiated (the end of the
-// including file), so it stays off there (no push/pop).
+// Off for this header (push here, pop at its end). On targets without AVX
+// GCC 12 also reports the note where it emits the helpers: at the point of
+// instantiation in the including file, after the pop; so there (and only
+// there) the pop is followed by an ignore for the rest of the including
+// file. With AVX (x86-64-v3 and up: the robot's builds) there is no note and
+// nothing is left switched off.
+#pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace omnileap::qp {
@@ -904,3 +909,8 @@ QpStatus DenseQpSolver<N, M>::solve(const QpProblem<N, M>& p, const QpSolution<N
 }
 
 }  // namespace omnileap::qp
+
+#pragma GCC diagnostic pop
+#if !defined(__AVX__)
+#pragma GCC diagnostic ignored "-Wpsabi"  // see the comment at the push
+#endif
