@@ -51,7 +51,7 @@ TEST(QpCrossCheck, BruteForce3x5) {
 }
 
 TEST(QpCrossCheck, VmcAgainstPrimalActiveSet) {
-  std::mt19937_64 rng(20240601);
+  qptest::VmcRandom rng(20240601);
   DenseQpSolver<12, 20> solver;
   QpSolution<12, 20> sol;
   double worst_f = 0, worst_j = 0;

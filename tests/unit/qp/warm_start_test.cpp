@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <limits>
-#include <random>
 
 #include "control/qp/dense_qp.hpp"
 #include "tests/unit/qp/kkt_check.hpp"
@@ -19,43 +18,6 @@ using Problem = QpProblem<12, 20>;
 using Solution = QpSolution<12, 20>;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-// Every scalar parameter of the VMC QP as mid + half sin(2 pi f t + phi),
-// t in steps of 1 ms (the form of the qpbench generator's --mode traj): the
-// ranges of the random instances, frequencies 0.5 .. 3 Hz.
-struct Trajectory {
-  double mid[18], half[18], freq[18], phase[18];
-  explicit Trajectory(std::mt19937_64& rng) {
-    std::uniform_real_distribution<double> U(0.0, 1.0);
-    for (int k = 0; k < 18; ++k) {
-      freq[k] = 0.5 + 2.5 * U(rng);
-      phase[k] = 2 * kPi * U(rng);
-      if (k < 12) {  // foot coordinates: within 3 cm of nominal
-        mid[k] = qptest::kVmcNominalFoot[k / 3][k % 3];
-        half[k] = 0.03 * U(rng);
-      } else if (k < 14) {  // a_ref x, y in [-20, 20]
-        mid[k] = 0;
-        half[k] = 20 * U(rng);
-      } else if (k == 14) {  // a_ref z in [10, 40]
-        mid[k] = 25;
-        half[k] = 15 * U(rng);
-      } else {  // wdot_ref in [-20, 20]
-        mid[k] = 0;
-        half[k] = 20 * U(rng);
-      }
-    }
-  }
-  Problem at(int tick) const {
-    const double t = 1e-3 * tick;
-    double v[18];
-    for (int k = 0; k < 18; ++k) v[k] = mid[k] + half[k] * std::sin(2 * kPi * freq[k] * t + phase[k]);
-    Eigen::Vector3d r[4];
-    for (int f = 0; f < 4; ++f) r[f] = Eigen::Vector3d(v[3 * f], v[3 * f + 1], v[3 * f + 2]);
-    return qptest::makeVmcQpFrom(r, Eigen::Vector3d(v[12], v[13], v[14]), Eigen::Vector3d(v[15], v[16], v[17])).p;
-  }
-};
 
 double kktWorst(const Problem& p, const Solution& s) {
   return qptest::kkt(p.H, p.g, p.A, p.lb, p.ub, s.x, s.y).worst();
@@ -70,20 +32,20 @@ Solution guessOf(std::initializer_list<std::pair<int, int>> rows_sides) {
 
 }  // namespace
 
-// 8 trajectories x 1500 ticks: the warm solve (guess = its own previous
+// 8 trajectories (qp-gen --mode traj) x 1500 ticks: the warm solve (guess = its own previous
 // answer, the same object) equals the cold solve to 1e-9 N, with KKT to
 // 1e-8; on such smooth data a non-empty guess is kept on most ticks (it is
 // wrong only when the active set changes) and the warm solves need fewer
 // active-set changes in total.
 TEST(QpWarmStart, TrajectoriesMatchColdSolve) {
-  std::mt19937_64 rng(20240601);
+  qptest::VmcRandom rng(20240601);
   DenseQpSolver<12, 20> cold, warm;
   long guessed = 0, kept = 0, it_cold = 0, it_warm = 0;
   for (int traj = 0; traj < 8; ++traj) {
-    const Trajectory tr(rng);
+    const qptest::VmcTrajectory tr(rng);
     Solution sc, sw;  // sw starts with y = 0: no guess on the first tick
     for (int k = 0; k < 1500; ++k) {
-      const Problem p = tr.at(k);
+      const Problem p = omnileap::qpgen::buildVmcQp(tr.at(k)).p;
       const bool has_guess = sw.y.cwiseAbs().maxCoeff() > 0.0;
       ASSERT_EQ(cold.solve(p, sc), QpStatus::kOptimal);
       ASSERT_EQ(warm.solve(p, sw, sw), QpStatus::kOptimal) << "traj " << traj << " tick " << k;
@@ -103,7 +65,7 @@ TEST(QpWarmStart, TrajectoriesMatchColdSolve) {
 // The optimum's own active set as the guess: kept (when not empty), and no
 // further changes are needed beyond re-adding those rows.
 TEST(QpWarmStart, ExactGuessIsKept) {
-  std::mt19937_64 rng(7);
+  qptest::VmcRandom rng(7);
   DenseQpSolver<12, 20> solver;
   for (int n = 0; n < 500; ++n) {
     const Problem p = qptest::makeVmcQp(rng).p;
@@ -120,7 +82,7 @@ TEST(QpWarmStart, ExactGuessIsKept) {
 
 // Wrong guesses: each must be rejected (cold start) and give the cold optimum.
 TEST(QpWarmStart, InconsistentGuessesFallBackToCold) {
-  std::mt19937_64 rng(11);
+  qptest::VmcRandom rng(11);
   DenseQpSolver<12, 20> solver;
   int checked = 0;
   for (int n = 0; n < 300; ++n) {
@@ -157,7 +119,7 @@ TEST(QpWarmStart, InconsistentGuessesFallBackToCold) {
 // With equality rows (a swing foot: 0 <= fz <= 0) a rejected guess restarts
 // the whole solve; NaN and zero multipliers in the guess are no guess.
 TEST(QpWarmStart, EqualitiesAndNonFiniteGuesses) {
-  std::mt19937_64 rng(13);
+  qptest::VmcRandom rng(13);
   DenseQpSolver<12, 20> solver;
   for (int n = 0; n < 200; ++n) {
     Problem p = qptest::makeVmcQp(rng).p;
@@ -182,7 +144,7 @@ TEST(QpWarmStart, EqualitiesAndNonFiniteGuesses) {
 
 // Statuses are the cold solve's: bad input and infeasibility with a guess.
 TEST(QpWarmStart, StatusesWithGuess) {
-  std::mt19937_64 rng(17);
+  qptest::VmcRandom rng(17);
   Problem p = qptest::makeVmcQp(rng).p;
   DenseQpSolver<12, 20> solver;
   Solution sc, sw;
