@@ -1,10 +1,15 @@
 // Platform layer: clock and sleep ordering, TSC calibration against the
 // clock, and every RT set-up call returning ok or a one-line warning (never
-// aborting) whatever the privileges of the user running the tests.
+// aborting) whatever the privileges of the user running the tests, and
+// reporting what the OS then shows (read back).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
 
 #include <thread>
 
@@ -24,6 +29,19 @@ void expectOkOrWarning(const RtResult& r, const char* what) {
     EXPECT_EQ(std::strncmp(r.message, "warning: ", 9), 0) << r.message;
     std::printf("  [%s] %s\n", what, r.message);
   }
+}
+
+// VmLck of /proc/self/status: memory locked by mlock/mlockall, in KiB
+// (-1 when the line cannot be read).
+long lockedKiB() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return -1;
+  char line[256];
+  long kib = -1;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "VmLck: %ld kB", &kib) == 1) break;
+  std::fclose(f);
+  return kib;
 }
 
 TEST(Clock, MonotonicNeverGoesBack) {
@@ -68,17 +86,62 @@ TEST(Tsc, CalibrationAgreesWithClockWithinOnePercent) {
   }
 }
 
-TEST(Realtime, SetupCallsSucceedOrWarnInAThread) {
+// What a set-up call reports must be what the OS did: read back afterwards
+// (affinity, scheduling class, locked memory, stack limit), "ok" exactly
+// when the change is in place and a warning exactly when nothing changed.
+TEST(Realtime, SetupCallsReportWhatTheOsDid) {
   // In a separate thread, so the scheduling class and affinity of the test
   // process itself are left alone.
   std::thread t([] {
-    expectOkOrWarning(pinToCpu(0), "pin 0");
-    expectOkOrWarning(setFifoPriority(10), "fifo 10");
-    expectOkOrWarning(prefaultStack(64 * 1024), "prefault");
+    cpu_set_t before;
+    ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof before, &before), 0);
+    int cpu = 0;
+    while (cpu < CPU_SETSIZE && !CPU_ISSET(cpu, &before)) ++cpu;
+    ASSERT_LT(cpu, CPU_SETSIZE);
+    const RtResult pin = pinToCpu(cpu);
+    expectOkOrWarning(pin, "pin");
+    cpu_set_t after;
+    ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof after, &after), 0);
+    if (pin.ok) {
+      EXPECT_EQ(CPU_COUNT(&after), 1);
+      EXPECT_TRUE(CPU_ISSET(cpu, &after));
+    } else {
+      EXPECT_TRUE(CPU_EQUAL(&before, &after)) << "a failed pin changed the affinity";
+    }
+
+    int policy0 = -1;
+    sched_param sp0{};
+    ASSERT_EQ(pthread_getschedparam(pthread_self(), &policy0, &sp0), 0);
+    const RtResult fifo = setFifoPriority(10);
+    expectOkOrWarning(fifo, "fifo 10");
+    int policy = -1;
+    sched_param sp{};
+    ASSERT_EQ(pthread_getschedparam(pthread_self(), &policy, &sp), 0);
+    if (fifo.ok) {
+      EXPECT_EQ(policy, SCHED_FIFO);
+      EXPECT_EQ(sp.sched_priority, 10);
+    } else {
+      EXPECT_EQ(policy, policy0) << "a failed SCHED_FIFO changed the class";
+      EXPECT_EQ(sp.sched_priority, sp0.sched_priority);
+    }
+
+    // The only refusal is a pre-fault larger than the stack limit allows.
+    rlimit rl{};
+    ASSERT_EQ(getrlimit(RLIMIT_STACK, &rl), 0);
+    const size_t bytes = 64 * 1024;
+    const bool fits = rl.rlim_cur == RLIM_INFINITY || bytes + 64 * 1024 <= rl.rlim_cur;
+    const RtResult pre = prefaultStack(bytes);
+    expectOkOrWarning(pre, "prefault");
+    EXPECT_EQ(pre.ok, fits);
   });
   t.join();
-  expectOkOrWarning(lockMemory(), "mlockall");
+  ASSERT_EQ(lockedKiB(), 0) << "memory already locked before the test";
+  const RtResult lock = lockMemory();
+  expectOkOrWarning(lock, "mlockall");
+  if (lock.ok) EXPECT_GT(lockedKiB(), 0);
+  else EXPECT_EQ(lockedKiB(), 0) << "a failed mlockall locked memory";
   munlockall();
+  EXPECT_EQ(lockedKiB(), 0);
 }
 
 TEST(Realtime, BadArgumentsWarnNotAbort) {
