@@ -124,36 +124,52 @@ TEST(JumpClosedLoop, GarbageSensorsNeverProduceANonFiniteCommand) {
 }
 
 // The firmware runs the controller as three scheduler stages (estimate, plan,
-// control). A shadow controller driven by the stages, fed the same sensors
-// as the loop's own (which uses tick()), must command bit-identical outputs
-// on every tick of a whole jump: the split changes nothing but where the
-// work is timed.
+// control). A shadow controller driven by the stages in the firmware's order,
+// fed the same sensors as the loop's own (which uses tick()), must command
+// bit-identical outputs on every tick of a whole jump: the split changes
+// nothing but where the work is timed. Two more shadows, one that never runs
+// plan and one that runs control before estimate, must differ from tick():
+// the comparison is fine enough to see a stage skipped or moved, so the
+// equality above is not vacuous.
 TEST(JumpClosedLoop, StagesInSequenceEqualTick) {
   hil::ClosedLoop& loop = freshLoop();
-  // Both controllers start from the same reset on the same sensors.
+  // All controllers start from the same reset on the same sensors.
   loop.resetStanding();
-  jump::JumpController shadow;
-  shadow.reset(loop.sim().sensors(), loop.sim().truth().position.x(), loop.sim().truth().position.y());
+  static jump::JumpController shadow, no_plan, control_first;
+  for (jump::JumpController* c : {&shadow, &no_plan, &control_first})
+    c->reset(loop.sim().sensors(), loop.sim().truth().position.x(), loop.sim().truth().position.y());
   const jump::JumpCommand cmd{M_PI / 4, 0.15, 0.0};  // front-left
   ASSERT_TRUE(loop.command(cmd));
-  ASSERT_TRUE(shadow.command(cmd));
-  int mismatches = 0;
+  for (jump::JumpController* c : {&shadow, &no_plan, &control_first}) ASSERT_TRUE(c->command(cmd));
+  auto differs = [](const ActuatorCommand& x, const ActuatorCommand& y) {
+    int n = 0;
+    for (int j = 0; j < kNumJoints; ++j) {
+      const JointCommand &a = x.joint[j], &b = y.joint[j];
+      n += a.q_ref != b.q_ref || a.qd_ref != b.qd_ref || a.kp != b.kp || a.kd != b.kd || a.tau_ff != b.tau_ff;
+    }
+    return n;
+  };
+  int mismatches = 0, no_plan_diff = 0, control_first_diff = 0;
   std::vector<jump::Phase> seen;
   for (int k = 0; k < 2500; ++k) {
     const SensorData s = loop.sim().sensors();
-    ActuatorCommand out{};
+    ActuatorCommand out{}, out_np{}, out_cf{};
     if (shadow.estimateStage(s)) shadow.planStage(s);
     shadow.controlStage(s, out);
+    no_plan.estimateStage(s);
+    no_plan.controlStage(s, out_np);
+    control_first.controlStage(s, out_cf);
+    if (control_first.estimateStage(s)) control_first.planStage(s);
     loop.step();
     const ActuatorCommand& ref = loop.lastCommand();
-    for (int j = 0; j < kNumJoints; ++j) {
-      const JointCommand &a = out.joint[j], &b = ref.joint[j];
-      if (a.q_ref != b.q_ref || a.qd_ref != b.qd_ref || a.kp != b.kp || a.kd != b.kd || a.tau_ff != b.tau_ff)
-        ++mismatches;
-    }
+    mismatches += differs(out, ref);
+    no_plan_diff += differs(out_np, ref);
+    control_first_diff += differs(out_cf, ref);
     if (seen.empty() || seen.back() != shadow.status().phase) seen.push_back(shadow.status().phase);
   }
   EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(no_plan_diff, 0) << "skipping plan went unnoticed";
+  EXPECT_GT(control_first_diff, 0) << "control before estimate went unnoticed";
   // The run went through the whole jump, so every stage path was compared.
   EXPECT_GE(seen.size(), 5u);
   EXPECT_EQ(shadow.status().jumps_landed, 1);

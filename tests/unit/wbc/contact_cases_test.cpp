@@ -3,8 +3,10 @@
 // limits on random landing-like states, the QP fallback and the no-heap rule.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <random>
 
+#include "tests/common/counting_allocator.hpp"
 #include "tests/unit/wbc/wbc_test_util.hpp"
 
 namespace omnileap::wbc::test {
@@ -288,19 +290,33 @@ TEST(WbcFallback, InfeasibleQpSendsGravityCompensationWithTheReferenceForces) {
   }
 }
 
+// compute() on 200 random landing states touches no heap: the counting
+// allocator (this file defines the binary's allocation functions) sees no
+// malloc/new during any call, and Eigen's guard would abort on an Eigen
+// allocation. The counter is first shown to see an allocation.
 TEST(WbcHeap, ComputeNeverAllocates) {
+  const long a0 = g_allocs.load();
+  void* volatile probe = std::malloc(64);  // volatile: the pair cannot be optimised away
+  std::free(probe);
+  ASSERT_GT(g_allocs.load(), a0) << "the counting allocator is not in this binary";
   std::mt19937 rng(3);
   LandingWbc wbc;
   WbcInput in;
   WbcOutput out;
+  long during = 0;
+  int ok = 0;
   for (int n = 0; n < 200; ++n) {
     in.state = randomLandingState(rng);
     in.ref = landingReference(wbc.model(), in.state, in.contact);
+    const long before = g_allocs.load();
     Eigen::internal::set_is_malloc_allowed(false);
-    wbc.compute(in, out);
+    ok += wbc.compute(in, out) == WbcStatus::kOk;
     Eigen::internal::set_is_malloc_allowed(true);
+    during += g_allocs.load() - before;
+    expectFinite(out);
   }
-  SUCCEED();
+  EXPECT_EQ(during, 0) << "heap allocations inside LandingWbc::compute()";
+  EXPECT_GT(ok, 100);  // the calls did the work (most random states solve)
 }
 
 }  // namespace
