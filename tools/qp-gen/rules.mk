@@ -1,7 +1,7 @@
 # qp-gen's files are byte-identical to those the QP figures were first
 # measured with only if no multiply-add is fused (an FMA rounds once where
 # the reference rounds twice): contraction off for its objects, in every mode.
-$(OBJROOT)/release/tools/qp-gen/%.o $(OBJROOT)/check/tools/qp-gen/%.o: override CXX += -ffp-contract=off
+$(OBJ_release)/tools/qp-gen/%.o $(OBJ_check)/tools/qp-gen/%.o: override CXX += -ffp-contract=off
 
 # QP benchmark inputs (tests/bench/qp): two qp-gen files, generated into
 # build/bench/ (about 41 MB each, never in git). The sums are those of the
