@@ -107,17 +107,28 @@ $(foreach m,$(MODULES),$(foreach x,release check callgrind,$(eval $(call MODULE_
 libs_of = $(foreach m,$(filter $(MODULES),$(shell cat $(1)/LIBS 2>/dev/null)),$(call lib_path,$(m),$(2)))
 
 # ------------------------------------------------------------- compile ----
+# Progress "[k/N] CXX file": N = the compiles a dry run of the same goals
+# lists (counted once, by the top-level make; not for clean/-n/V=1), k counts
+# the compiles as they start (one line per compile in PROGRESS_FILE, under
+# flock so parallel jobs get distinct numbers).
+PROGRESS_FILE := $(B)/.progress
+ifeq ($(MAKELEVEL)$(V)$(findstring n,$(firstword -$(MAKEFLAGS))),0)
+ifneq ($(filter-out clean distclean deps,$(or $(MAKECMDGOALS),all)),)
+PROGRESS_TOTAL := $(shell mkdir -p $(B) && : > $(PROGRESS_FILE) && $(MAKE) -n --no-print-directory $(MAKECMDGOALS) 2>/dev/null | grep -c '^echo "  CXX ')
+endif
+endif
+cxx_note = $(if $(filter-out 0,$(PROGRESS_TOTAL)),echo "[$$(flock $(PROGRESS_FILE) sh -c 'echo >> $(PROGRESS_FILE); wc -l < $(PROGRESS_FILE)')/$(PROGRESS_TOTAL)] CXX  $(1)",echo "  CXX  $(1)")
 $(OBJROOT)/release/%.o: %.cpp | $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	@$(if $(Q),echo "  CXX  $< [$(CONFIG) release]")
+	@$(if $(Q),$(call cxx_note,$< [$(CONFIG) release]))
 	$(Q)$(CXX) $(call flags_for,$<,$@) -c $< -o $@
 $(OBJROOT)/check/%.o: %.cpp | $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	@$(if $(Q),echo "  CXX  $< [$(CONFIG) check]")
+	@$(if $(Q),$(call cxx_note,$< [$(CONFIG) check]))
 	$(Q)$(CXX) $(call flags_for,$<,$@) -c $< -o $@
 $(OBJROOT)/callgrind/%.o: %.cpp | $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	@$(if $(Q),echo "  CXX  $< [$(CONFIG) callgrind]")
+	@$(if $(Q),$(call cxx_note,$< [$(CONFIG) callgrind]))
 	$(Q)$(CXX) $(call flags_for,$<,$@) -c $< -o $@
 
 # Binaries of build/bin belong to one CONFIG at a time: relink when it changes.
@@ -221,7 +232,8 @@ second-config-tests: $(filter $(addprefix $(TESTBIN)/,$(SECOND_CONFIG_GROUPS)),$
 bench: $(BENCHES) $(CALLGRIND_BENCHES) $(TOOLS) $(BENCH_EXTRA_DEPS)
 	@bash tests/bench/run_bench.sh
 
-run: $(TOOLS)
+# The main job needs one tool: build that first (make tools builds the rest).
+run: $(BIN)/omnileap-sim
 	@bash tools/run-main-job.sh
 
 clean:

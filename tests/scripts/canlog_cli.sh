@@ -89,6 +89,15 @@ if [ "${OMNILEAP_CONFIG:-$(cat build/bin/.config 2>/dev/null)}" = mini_cheetah ]
   # IMU quaternion 7F FC 00.. = w 0x1FFF/8191 = 1, sequence 0xA5 = 165
   check "decode IMU quaternion" grep -q 'imu_quat,,,,,,,"seq=165 w=1.0000 x=0.0000 y=0.0000 z=0.0000"' "$tmp/dec.csv"
   check "decode table has the joint name" bash -c "'$bin' decode '$tmp/act.log' | grep -q 'cmd  *FR_hip  *0.9997'"
+  # omnileap-fw's own logs name the buses sim0.. (--sim) and slcan0.. (--slcan):
+  # decoded without --bus; an unknown name stays "other"; --bus still overrides.
+  sed -e 's/ can0 / sim0 /' -e 's/ can3 / slcan3 /' "$tmp/act.log" >"$tmp/fw.log"
+  "$bin" decode --csv "$tmp/fw.log" >"$tmp/fwdec.csv"
+  check "decode sim0 = bus 0 by default" grep -q '^1436509052.249713,sim0,0,002,cmd,FR_hip,0.999657,' "$tmp/fwdec.csv"
+  check "decode slcan3 = bus 3 by default" grep -q '^1436509052.249913,slcan3,3,003,set_zero,RL_knee,' "$tmp/fwdec.csv"
+  sed -e 's/ can0 / xyz0 /' "$tmp/act.log" >"$tmp/other.log"
+  check "decode unknown interface: other" bash -c "'$bin' decode --csv '$tmp/other.log' | grep -q '^1436509052.249713,xyz0,,002,other,'"
+  check "decode --bus overrides a default name" bash -c "'$bin' decode --csv --bus sim0=1 '$tmp/fw.log' | grep -q '^1436509052.249713,sim0,1,002,cmd,FL_hip,'"
 else
   echo "skip decode value checks (build/bin/canlog built for another config)"
 fi

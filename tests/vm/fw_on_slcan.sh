@@ -8,23 +8,32 @@
 # all five buses, including enter-motor-mode frames and IMU frames.
 # Not part of "make test" (~6 s of real time). From the repository root:
 #
-#   bash tests/vm/fw_on_slcan.sh [--help] [--bin DIR] [--lockstep]
+#   bash tests/vm/fw_on_slcan.sh [--help] [--bin DIR] [--lockstep [--tick-us US]]
 #
 # --bin DIR: where omnileap-fw and omnileap-robot-emu are (default build/bin).
 # --lockstep: the emulator in lockstep (one model tick per command set) and
-#   the firmware at --tick-us 2000, as tests/vm/fw_on_vcan.sh runs them in the
+#   the firmware at --tick-us 5000, as tests/vm/fw_on_vcan.sh runs them in the
 #   VM; then the frame counts are exact: per motor bus 3 commands per tick +
 #   3 enter frames sent, 3 replies per tick received; 3 IMU frames per tick
-#   but the last on bus 4 (~11 s).
+#   but the last on bus 4 (~27 s).
+# --tick-us US: the firmware's wall tick in lockstep (default 5000). Every
+#   byte on a pty reaches the other side only when a kernel worker thread at
+#   normal priority has run (tty flip buffer -> line discipline); on a host
+#   busy with other work that takes up to ~20 ms, and the firmware's 5-tick
+#   reply watchdog allows 5 wall ticks: 2000 us (10 ms) tripped it in about
+#   half the runs on a loaded 2-core machine, 5000 us (25 ms) did not.
 # Exit 0 = pass, 1 = fail, 2 = usage, 77 = skipped (reason on the last line).
 set -u
 bin=build/bin
 lockstep=0
+tick_us=5000
 while [ $# -gt 0 ]; do
   case "$1" in
-    --help|-h) sed -n 2,20p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --help|-h) sed -n 2,25p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --bin) bin=${2:?--bin needs a directory}; shift 2 ;;
     --lockstep) lockstep=1; shift ;;
+    --tick-us) tick_us=${2:?--tick-us needs microseconds}; shift 2
+      [[ $tick_us =~ ^[0-9]+$ ]] && [ "$tick_us" -ge 1000 ] || { echo "fw_on_slcan.sh: --tick-us takes microseconds >= 1000" >&2; exit 2; } ;;
     *) echo "fw_on_slcan.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -38,7 +47,7 @@ trap cleanup EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
 emu_args=; fw_args=
-[ $lockstep -eq 1 ] && { emu_args=--lockstep; fw_args="--tick-us 2000"; }
+[ $lockstep -eq 1 ] && { emu_args=--lockstep; fw_args="--tick-us $tick_us"; }
 ticks=5000
 # shellcheck disable=SC2086
 "$bin/omnileap-robot-emu" --slcan-pty $emu_args > "$tmp/emu.out" 2> "$tmp/emu.err" &

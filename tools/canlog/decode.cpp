@@ -1,5 +1,6 @@
 // canlog decode: Mini Cheetah actuator traffic and IMU frames as a table or CSV.
-// Interface -> bus from the config's default interface names (or --bus);
+// Interface -> bus from the config's default interface names, omnileap-fw's
+// own log names (sim0.., slcan0..) and vcan0.. (or --bus);
 // actuator values are shown in JOINT space through config::kCanMap.
 #include <cstdio>
 #include <cstdlib>
@@ -120,7 +121,13 @@ std::string idText(const can::CanFrame& f) {
 
 int runDecode(const CommonArgs& a) {
   std::map<std::string, int> bus_of;
-  for (int b = 0; b < config::kNumCanBuses; ++b) bus_of[config::kCanMap.default_interfaces[b]] = b;
+  // Default names: the config's interfaces, and the names omnileap-fw gives
+  // its buses in its own --log-can log (sim0.. with --sim, slcan0.. with
+  // --slcan) and the VM test's vcan0..; --bus overrides any of them.
+  for (int b = 0; b < config::kNumCanBuses; ++b) {
+    bus_of[config::kCanMap.default_interfaces[b]] = b;
+    for (const char* prefix : {"sim", "slcan", "vcan"}) bus_of[prefix + std::to_string(b)] = b;
+  }
   for (const std::string& s : a.buses) {
     const size_t eq = s.find('=');
     char* end = nullptr;
