@@ -12,24 +12,27 @@
 #
 # --bin DIR: where omnileap-fw and omnileap-robot-emu are (default build/bin).
 # --lockstep: the emulator in lockstep (one model tick per command set) and
-#   the firmware at --tick-us 5000, as tests/vm/fw_on_vcan.sh runs them in the
+#   the firmware at --tick-us 2000, as tests/vm/fw_on_vcan.sh runs them in the
 #   VM; then the frame counts are exact: per motor bus 3 commands per tick +
 #   3 enter frames sent, 3 replies per tick received; 3 IMU frames per tick
-#   but the last on bus 4 (~27 s).
-# --tick-us US: the firmware's wall tick in lockstep (default 5000). Every
-#   byte on a pty reaches the other side only when a kernel worker thread at
-#   normal priority has run (tty flip buffer -> line discipline); on a host
-#   busy with other work that takes up to ~20 ms, and the firmware's 5-tick
-#   reply watchdog allows 5 wall ticks: 2000 us (10 ms) tripped it in about
-#   half the runs on a loaded 2-core machine, 5000 us (25 ms) did not.
+#   but the last on bus 4 (~11 s).
+# --tick-us US: the firmware's wall tick in lockstep (default 2000).
+# Lockstep takes the emulator's pace out of the test, not the kernel's: a
+# byte written to a pty becomes readable only after a kernel worker thread
+# at normal (not real-time) priority has moved it into the line discipline,
+# and read()/poll() on the other side wait for that worker. On a host busy
+# with other work (e.g. parallel compiles) the worker can wait 10-30 ms for a
+# CPU; the firmware's 5-tick reply watchdog then trips ("motor reply timeout
+# (joint FR_abad)": every motor at once) although no frame was lost. Run it
+# on an otherwise idle host; see firmware/README.md for the measurements.
 # Exit 0 = pass, 1 = fail, 2 = usage, 77 = skipped (reason on the last line).
 set -u
 bin=build/bin
 lockstep=0
-tick_us=5000
+tick_us=2000
 while [ $# -gt 0 ]; do
   case "$1" in
-    --help|-h) sed -n 2,25p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --help|-h) sed -n 2,28p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --bin) bin=${2:?--bin needs a directory}; shift 2 ;;
     --lockstep) lockstep=1; shift ;;
     --tick-us) tick_us=${2:?--tick-us needs microseconds}; shift 2

@@ -16,7 +16,6 @@ void printTable(const std::vector<NamedResult>& results) {
       "\n%-12s %6s %7s %7s %7s %7s %6s %6s %6s %6s %6s %7s %9s %6s %6s %5s %s\n", "direction", "cmd_m", "ach_x",
       "ach_y", "err_%", "yaw_dg", "push_s", "fly_s", "apex_m", "tau_pk", "cmd/lim", "tau_lim", "fric_marg", "roll",
       "pitch", "body", "result");
-  int ok = 0;
   for (const auto& n : results) {
     const auto& r = n.r;
     std::printf("%-12s %6.3f %7.3f %7.3f %7.1f %7.1f %6.3f %6.3f %6.3f %6.1f %7.3f %7.1f %9.1f %6.1f %6.1f %5s %s%s\n",
@@ -24,8 +23,16 @@ void printTable(const std::vector<NamedResult>& results) {
                 r.achieved.z() * 180.0 / M_PI, r.pushoff_s, r.flight_s, r.apex_m, r.peak_abs_torque,
                 r.max_commanded_ratio, r.torque_limit, r.min_friction_margin, r.max_abs_roll_deg, r.max_abs_pitch_deg,
                 r.body_contact ? "yes" : "no", r.success ? "success" : "FAIL", r.clamped ? " (clamped)" : "");
-    ok += r.success;
   }
+  std::printf("fric_marg: min over the jump of mu*fn - |ft| (N), feet in contact. 0.0 = a foot reached the friction\n"
+              "  cone and slid: every jump does so at lift-off (the last foot leaves with fn ~ 0) and for a few ms of\n"
+              "  the touch-down impact; push-off and stance stay inside the cone (per-tick forces: grf_* in the CSV).\n");
+  printSuccessLine(results);
+}
+
+void printSuccessLine(const std::vector<NamedResult>& results) {
+  int ok = 0;
+  for (const auto& n : results) ok += n.r.success;
   std::printf("%d of %zu jumps succeeded\n", ok, results.size());
 }
 

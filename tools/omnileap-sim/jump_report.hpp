@@ -14,7 +14,10 @@ struct NamedResult {
   hil::JumpResult r;
 };
 
+// The per-jump table, a note on its fric_marg column, then printSuccessLine.
 void printTable(const std::vector<NamedResult>& results);
+// "N of M jumps succeeded" (also printed under --quiet).
+void printSuccessLine(const std::vector<NamedResult>& results);
 bool writeJson(const std::string& path, const std::vector<NamedResult>& results);
 // Landing displacement error relative to the commanded distance.
 double relativeError(const hil::JumpResult& r);

@@ -45,6 +45,13 @@ options:
 
 Distances beyond what Table I's take-off states can reach in that direction
 are an error (the reach is printed), not a silent clamp.
+
+The speed line gives two figures: the closed loop alone (controller + model,
+what make bench's closed_loop_real_time_factor measures) and the whole run's
+wall time, which also includes writing the 1 kHz CSV (and the plots after it).
+
+exit status: 0 every jump succeeded, 1 at least one jump failed,
+             2 usage error or an output file could not be written
 )";
 
 [[noreturn]] void die(const std::string& msg) {
@@ -225,7 +232,15 @@ int main(int argc, char** argv) {
   log.close();
 
   if (!quiet) simtool::printTable(plan);
-  std::printf("simulated %.1f s in %.2f s wall (%.0fx real time)\n", sim_time, wall, sim_time / wall);
+  else simtool::printSuccessLine(plan);
+  // Two speeds: the closed loop alone (what make bench's real-time factor
+  // measures) and the whole run including the CSV, so they can be compared.
+  const double loop_wall = wall - log.seconds();
+  std::printf("simulated %.1f s: closed loop (controller + model) %.2f s wall = %.0fx real time", sim_time, loop_wall,
+              loop_wall > 0 ? sim_time / loop_wall : 0.0);
+  if (want_csv)
+    std::printf("; with the 1 kHz CSV log (%.2f s) %.2f s = %.0fx; plots not included", log.seconds(), wall, sim_time / wall);
+  std::printf("\n");
   if (mode == "sweep") {
     std::vector<double> errs;
     int ok = 0;

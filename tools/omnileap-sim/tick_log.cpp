@@ -1,5 +1,6 @@
 #include "tick_log.hpp"
 
+#include <chrono>
 #include <vector>
 
 namespace omnileap::simtool {
@@ -40,8 +41,19 @@ bool CsvTickLog::open(const std::string& path) {
   return true;
 }
 
+namespace {
+// Adds the wall time of one scope to an accumulator.
+struct ScopeTimer {
+  explicit ScopeTimer(double& acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
+  ~ScopeTimer() { acc_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  double& acc_;
+  std::chrono::steady_clock::time_point t0_;
+};
+}  // namespace
+
 void CsvTickLog::onTick(const hil::TickRecord& r) {
   if (!f_) return;
+  const ScopeTimer timer(seconds_);
   std::fprintf(f_, "%.4f,%d", r.t + offset_, int(r.phase));
   auto v3 = [&](const Vec3& v) { std::fprintf(f_, ",%.6g,%.6g,%.6g", v.x(), v.y(), v.z()); };
   v3(r.p_ref);
@@ -59,6 +71,7 @@ void CsvTickLog::onTick(const hil::TickRecord& r) {
 }
 
 void CsvTickLog::close() {
+  const ScopeTimer timer(seconds_);
   if (f_) std::fclose(f_);
   f_ = nullptr;
 }

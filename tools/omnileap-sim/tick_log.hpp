@@ -19,9 +19,13 @@ class CsvTickLog final : public hil::TickObserver {
   ~CsvTickLog() { close(); }
   // 1-based column numbers, for the gnuplot scripts.
   static int columnOf(const std::string& name);
+  // Wall time spent formatting and writing the log (onTick, close), so the
+  // caller can tell the closed loop's own speed from the run's.
+  double seconds() const { return seconds_; }
 
  private:
   FILE* f_ = nullptr;
+  double seconds_ = 0.0;
   double offset_ = 0.0;
 };
 
