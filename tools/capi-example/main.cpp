@@ -35,10 +35,20 @@ void toC(const omnileap::SensorData& s, omnileap_sensors& c) {
 int main(int argc, char** argv) {
   double distance = 0.15, direction_deg = 0.0;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--help")) {
-      std::printf("usage: capi-example [DIR_DEG DIST_M]\n  one jump of the built-in model driven through the C interface\n");
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::printf(
+          "usage: capi-example [DIR_DEG DIST_M]\n"
+          "  one jump of the built-in model driven through the C interface\n"
+          "  (default: 0 deg, 0.15 m)\n"
+          "exit status: 0 the jump landed and the robot stands, 1 the jump was refused\n"
+          "             or did not land standing, 2 usage error or the C library's\n"
+          "             storage is larger than this program's buffer\n");
       return 0;
     }
+  }
+  if (argc != 1 && argc != 3) {
+    std::fprintf(stderr, "capi-example: expected no arguments or DIR_DEG DIST_M (try --help)\n");
+    return 2;
   }
   if (argc == 3) {
     direction_deg = std::atof(argv[1]);
