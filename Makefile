@@ -5,7 +5,7 @@
 #   make bench        run the benchmarks (medians, p99, max, callgrind counts)
 #   make run          the main job (eight-direction jump sequence on the model)
 #   make fuzz         long libFuzzer runs (ASan+UBSan)
-#   make clean
+#   make clean      (make distclean: also the downloads in ~/.cache/omnileap)
 #   make CONFIG=<name>  choose a robot configuration from linker-free-config/
 #
 # Layout of the build tree (CONFIG is part of every object path, so two
@@ -239,7 +239,13 @@ run: $(BIN)/omnileap-sim
 clean:
 	rm -rf $(B)
 
-.PHONY: all lib tools tests-build test second-config-tests bench run clean deps fuzz FORCE
+# Downloads kept outside build/ so make clean keeps them (the VM scripts'
+# Debian RT kernel, tests/vm/vm_lib.sh); distclean removes them too.
+OMNILEAP_CACHE := $(or $(XDG_CACHE_HOME),$(HOME)/.cache)/omnileap
+distclean: clean
+	rm -rf $(OMNILEAP_CACHE)
+
+.PHONY: all lib tools tests-build test second-config-tests bench run clean distclean deps fuzz FORCE
 
 DEPFILES := $(shell find $(B)/obj -name '*.d' 2>/dev/null)
 -include $(DEPFILES)

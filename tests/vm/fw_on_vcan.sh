@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # omnileap-fw on real SocketCAN (vcan) inside a small QEMU VM, for hosts whose
-# kernel has no CAN (recipe: /work/shared/notes/vcan-vm.md; boot block shared
-# with tests/unit/can_bus/run_in_vm.sh in tests/vm/vm_lib.sh). In the VM: five
+# kernel has no CAN (boot block shared with tests/unit/can_bus/run_in_vm.sh
+# in tests/vm/vm_lib.sh). In the VM: five
 # vcan interfaces, omnileap-robot-emu --can vcan0..vcan4 --lockstep (the
 # built-in model behind emulated motor boards + IMU, one 1 ms model tick per
 # command set, so TCG's slowness cannot starve the firmware of replies) and
@@ -26,7 +26,16 @@
 # --ticks N (default 4000) firmware ticks; --tick-us US (default 20000) its wall tick;
 # --check-only: no build, no VM: the checks on the last run's build/vm-fw/vm.log.
 # The two binaries are built static for a generic x86-64 CPU (TCG has no
-# AVX-512) into build/vm-fw/. The firmware runs with --no-rt in the VM (TCG
+# AVX-512) by the normal Makefile into its own build tree build/vm-fw/tree/
+# (B=, MARCH=-march=x86-64-v2; objects and header dependencies kept between
+# runs as in build/, CXX taken from the environment, e.g. "ccache g++";
+# "[k/N] CXX" progress). The packages
+# (qemu-system-x86, busybox-static) come from tools/install-deps.sh --vm
+# (installed as root, else the command is printed and the run skipped); the
+# RT kernel is downloaded once into ${XDG_CACHE_HOME:-~/.cache}/omnileap/,
+# which make clean keeps and make distclean removes. Progress: the build's
+# lines, then one line every 30 s while the VM runs (~3 min, up to 25 min on
+# a loaded host). The firmware runs with --no-rt in the VM (TCG
 # timing is not the robot's; real-time figures come from the host, see
 # tools/omnileap-fw/timing_report.sh). Exit 0 = pass, 1 = fail, 2 = usage,
 # 77 = skipped (qemu/busybox/kernel missing; reason on the last line).
@@ -37,7 +46,7 @@ check_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --check-only) check_only=1; shift ;;
-    --help|-h) sed -n 2,30p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --help|-h) sed -n 2,38p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --ticks) ticks=${2:-}; shift 2 || true ;;
     --tick-us) tick_us=${2:-}; shift 2 || true ;;
     *) echo "fw_on_vcan.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
@@ -50,37 +59,19 @@ cd "$(dirname "$0")/../.." || exit 2
 w=build/vm-fw
 if [ $check_only -eq 0 ]; then  # (build + boot; not indented: most of the script)
 vm_need_tools
-vm_fetch_kernel build/vm-can   # kernel cache shared with tests/unit/can_bus/run_in_vm.sh
-mkdir -p "$w/obj"
+vm_fetch_kernel   # kernel cache shared with tests/unit/can_bus/run_in_vm.sh
+mkdir -p "$w"
 t_start=$(date +%s)
 
-# ---- static binaries for a generic CPU (objects cached in build/vm-fw/obj)
-flags="-std=c++17 -O2 -march=x86-64-v2 -DNDEBUG -I. -Ilinker-free-config -Ilinker-free-config/mini_cheetah -isystem /usr/include/eigen3 -DEIGEN_RUNTIME_NO_MALLOC -fno-exceptions -fno-rtti"
-srcs=$(for d in $(cat tools/omnileap-fw/LIBS tools/omnileap-robot-emu/LIBS); do ls $d/*.cpp 2>/dev/null; done | sort -u)
-: > "$w/build.log"
-# An object is rebuilt when its source or a header it includes (its .d file,
-# from -MMD; made with -MM for objects that have none) is newer than it.
-build_one() {
-  local src=$1 o d
-  o="$w/obj/$(echo "$src" | tr / _).o"
-  d="${o%.o}.d"
-  if [ -f "$o" ]; then
-    [ -f "$d" ] || g++ $flags -MM -MT "$o" "$src" > "$d" 2>/dev/null || rm -f "$d"
-    if [ -f "$d" ] && [ -z "$(find $(sed -e 's/^[^:]*://' -e 's/\\$//' "$d") -newer "$o" 2>/dev/null | head -1)" ]; then
-      return 0
-    fi
-  fi
-  g++ $flags -MMD -MF "$d" -c "$src" -o "$o"
-}
-export -f build_one
-export w flags
-echo "$srcs" | xargs -P 2 -n 1 bash -c 'build_one "$1"' _ >>"$w/build.log" 2>&1 \
-  || { tail -30 "$w/build.log"; echo "static build of the libraries failed"; exit 1; }
-objs=$(for s in $srcs; do echo "$w/obj/$(echo $s | tr / _).o"; done)
-g++ $flags -fexceptions -frtti -static tools/omnileap-fw/*.cpp $objs -o "$w/omnileap-fw" -lpthread 2>>"$w/build.log" \
-  || { tail -30 "$w/build.log"; echo "link of omnileap-fw failed"; exit 1; }
-g++ $flags -static tools/omnileap-robot-emu/*.cpp $objs -o "$w/omnileap-robot-emu" -lpthread -lutil 2>>"$w/build.log" \
-  || { tail -30 "$w/build.log"; echo "link of omnileap-robot-emu failed"; exit 1; }
+# ---- static binaries for a generic CPU: the Makefile's rules in a tree of
+# their own (a different MARCH must not share objects with build/).
+tree=$w/tree
+echo "building static omnileap-fw and omnileap-robot-emu for x86-64-v2 into $tree/bin"
+make --no-print-directory B="$tree" MARCH=-march=x86-64-v2 \
+  "TOOL_LDLIBS_omnileap-fw=-static -s" "TOOL_LDLIBS_omnileap-robot-emu=-static" \
+  "$tree/bin/omnileap-fw" "$tree/bin/omnileap-robot-emu" 2>&1 | tee "$w/build.log" | grep -v 'statically linked applications'
+[ "${PIPESTATUS[0]}" -eq 0 ] || { tail -30 "$w/build.log"; echo "static build failed (log: $w/build.log)"; exit 1; }
+cp "$tree/bin/omnileap-fw" "$tree/bin/omnileap-robot-emu" "$w/"
 t_built=$(date +%s)
 
 # ---- initramfs

@@ -1,24 +1,27 @@
 #!/usr/bin/env bash
 # Runs the can_bus and slcan unit tests on real SocketCAN (vcan) inside a
-# small QEMU VM, for hosts whose kernel has no CAN (recipe:
-# /work/shared/notes/vcan-vm.md; the boot block is tests/vm/vm_lib.sh). Not
+# small QEMU VM, for hosts whose kernel has no CAN (the boot block is
+# tests/vm/vm_lib.sh). Not
 # part of "make test" (it takes ~1 min under TCG); run it by hand from the
 # repository root:
 #
 #   bash tests/unit/can_bus/run_in_vm.sh [--help]
 #
-# Needs: qemu-system-x86 busybox-static (Debian), gtest static libraries,
-# network access for "apt-get download" of the Debian RT kernel (cached in
-# build/vm-can/). Exit 0 = both test binaries passed in the VM, 77 = a tool
-# is missing (reason on the last line), anything else = failure.
+# Needs: qemu-system-x86 busybox-static (Debian; tools/install-deps.sh --vm
+# installs them as root), gtest static libraries, network access for
+# "apt-get download" of the Debian RT kernel (once: cached in
+# ${XDG_CACHE_HOME:-~/.cache}/omnileap/, removed by make distclean).
+# Exit 0 = both test binaries passed in the VM, 77 = a tool is missing
+# (reason on the last line), anything else = failure.
 set -u
-if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then sed -n 2,13p "$0"; exit 0; fi
+if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then sed -n 2,15p "$0"; exit 0; fi
 [ $# -eq 0 ] || { echo "run_in_vm.sh: unknown argument $1 (try --help)" >&2; exit 2; }
 cd "$(dirname "$0")/../../.." || exit 2
 . tests/vm/vm_lib.sh   # the VM boot block shared with tests/vm/fw_on_vcan.sh
 vm_need_tools
 w=build/vm-can
-vm_fetch_kernel "$w"
+mkdir -p "$w"
+vm_fetch_kernel
 
 # Static test binaries for a generic x86-64 CPU (TCG has no AVX-512).
 # Without the no_heap tests: their counting malloc (tests/common/
