@@ -129,6 +129,36 @@ TEST(SlcanPty, AdapterFramesArriveOneByteAtATime) {
   EXPECT_EQ(got[0].timestamp_ns, 0);  // no Z1: no stamp
 }
 
+// What the firmware reads after a stalled pty delivery (omnileap-robot-emu
+// --lockstep, tests/vm/fw_on_slcan.sh): seven ticks of one motor bus at
+// once, 3 six-byte replies and 3 "z" acks each. 7 x (3 x 18 + 3 x 2) = 420
+// bytes: more than the first read takes (6 bytes per free rx slot, 384), so
+// one reply is split across two reads. All 21 arrive, in order, none lost.
+TEST(SlcanPty, ABurstOfSevenTicksOfRepliesIsReadWhole) {
+  SlcanAdapterEmulator emu;
+  ASSERT_TRUE(emu.start());
+  SlcanBus bus(emu.slavePath());
+  ASSERT_EQ(openWith(bus, emu), Status::kOk) << bus.lastError();
+  CanFrame sent[21];
+  for (int k = 0; k < 21; ++k) {
+    sent[k] = mk(0x000, 6, uint8_t(k));
+    sent[k].data[0] = uint8_t(1 + k % 3);  // motor id, as in a reply
+    ASSERT_TRUE(emu.canSend(sent[k]));
+    if (k % 3 == 2) {
+      ASSERT_TRUE(emu.injectRaw("z\rz\rz\r", 6));
+    }
+  }
+  EXPECT_EQ(emu.pendingOutput(), 420u);
+  emu.pump();  // one write: the whole burst
+  EXPECT_EQ(emu.pendingOutput(), 0u);
+  CanFrame got[21];
+  ASSERT_EQ(pumpAndReceive(emu, bus, got, 21), 21);
+  for (int k = 0; k < 21; ++k) EXPECT_TRUE(got[k].sameContent(sent[k])) << k;
+  EXPECT_EQ(bus.counters().malformed, 0u);
+  EXPECT_EQ(bus.counters().dropped, 0u);
+  EXPECT_EQ(bus.slcanCounters().tx_acks, 21u);
+}
+
 TEST(SlcanPty, GarbageIsCountedAndTheFollowingFramesSurvive) {
   SlcanAdapterEmulator emu;
   ASSERT_TRUE(emu.start());
