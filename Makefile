@@ -114,7 +114,8 @@ libs_of = $(foreach m,$(filter $(MODULES),$(shell cat $(1)/LIBS 2>/dev/null)),$(
 PROGRESS_FILE := $(B)/.progress
 ifeq ($(MAKELEVEL)$(V)$(findstring n,$(firstword -$(MAKEFLAGS))),0)
 ifneq ($(filter-out clean distclean deps,$(or $(MAKECMDGOALS),all)),)
-PROGRESS_TOTAL := $(shell mkdir -p $(B) && : > $(PROGRESS_FILE) && $(MAKE) -n --no-print-directory $(MAKECMDGOALS) 2>/dev/null | grep -c '^echo "  CXX ')
+# (The command line's variables go along: $(shell) does not pass them on.)
+PROGRESS_TOTAL := $(shell mkdir -p $(B) && : > $(PROGRESS_FILE) && $(MAKE) -n --no-print-directory $(MAKEOVERRIDES) $(MAKECMDGOALS) 2>/dev/null | grep -c '^echo "  CXX ')
 endif
 endif
 cxx_note = $(if $(filter-out 0,$(PROGRESS_TOTAL)),echo "[$$(flock $(PROGRESS_FILE) sh -c 'echo >> $(PROGRESS_FILE); wc -l < $(PROGRESS_FILE)')/$(PROGRESS_TOTAL)] CXX  $(1)",echo "  CXX  $(1)")
