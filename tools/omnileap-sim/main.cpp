@@ -47,8 +47,8 @@ Distances beyond what Table I's take-off states can reach in that direction
 are an error (the reach is printed), not a silent clamp.
 
 The speed line gives two figures: the closed loop alone (controller + model,
-what make bench's closed_loop_real_time_factor measures) and the whole run's
-wall time, which also includes writing the 1 kHz CSV (and the plots after it).
+what make bench's closed_loop_real_time_factor measures) and the run's wall
+time with writing the 1 kHz CSV; the plots, drawn afterwards, are in neither.
 
 exit status: 0 every jump succeeded, 1 at least one jump failed,
              2 usage error or an output file could not be written
