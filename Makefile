@@ -176,11 +176,24 @@ endef
 $(foreach m,$(MODULES),$(foreach x,$(MODES),$(eval $(call MODULE_RULES,$(m),$(x)))))
 
 # ------------------------------------------------------------- compile ----
+# Progress "[k/N] CXX file": N = the compiles a dry run of the same goals
+# lists (counted once, by the top-level make; not for clean/-n/V=1), k counts
+# the compiles as they start (one line per compile in PROGRESS_FILE, under
+# flock so parallel jobs get distinct numbers).
+PROGRESS_FILE := $(B)/.progress
+ifeq ($(MAKELEVEL)$(V)$(findstring n,$(firstword -$(MAKEFLAGS))),0)
+ifneq ($(filter-out clean distclean deps print-%,$(or $(MAKECMDGOALS),all)),)
+# (The command line's variables go along: $(shell) does not pass them on.)
+PROGRESS_TOTAL := $(shell mkdir -p $(B) && : > $(PROGRESS_FILE) && $(MAKE) -n --no-print-directory $(MAKEOVERRIDES) $(MAKECMDGOALS) 2>/dev/null | grep -c '^echo "  CXX ')
+endif
+endif
+cxx_note = $(if $(filter-out 0,$(PROGRESS_TOTAL)),echo "[$$(flock $(PROGRESS_FILE) sh -c 'echo >> $(PROGRESS_FILE); wc -l < $(PROGRESS_FILE)')/$(PROGRESS_TOTAL)] CXX  $(1)",echo "  CXX  $(1)")
+mode_key = $(if $(filter robot,$(1)),$(ROBOT_KEY),$(if $(filter callgrind,$(1)),$(call target_key,$(CALLGRIND_MARCH)),$(HOST_KEY)))
 # One pattern rule per build mode.
 define COMPILE_RULE
 $(OBJ_$(1))/%.o: %.cpp | $(DEPS_STAMP)
 	@mkdir -p $$(@D)
-	@$(if $(Q),echo "  CXX  $$< [$(CONFIG) $(1) $(if $(filter robot,$(1)),$(ROBOT_KEY),$(if $(filter callgrind,$(1)),$(call target_key,$(CALLGRIND_MARCH)),$(HOST_KEY)))]")
+	@$(if $(Q),$$(call cxx_note,$$< [$(CONFIG) $(1) $(call mode_key,$(1))]))
 	$(Q)$(CXX) $$(call flags_for,$$<,$(1)) -c $$< -o $$@
 endef
 $(foreach x,$(MODES),$(eval $(call COMPILE_RULE,$(x))))
@@ -242,7 +255,8 @@ TESTS := $(foreach d,$(TEST_DIRS),$(TESTBIN)/$(notdir $(d)))
 BENCHES := $(foreach d,$(BENCH_DIRS),$(BENCHBIN)/$(notdir $(d)))
 CALLGRIND_BENCHES := $(foreach d,$(BENCH_DIRS),$(CALLGRINDBIN)/$(notdir $(d)))
 GTEST_LINK = $(if $(call defines_main,$(1)),-lgtest,-lgtest_main -lgtest)
-$(foreach d,$(TOOL_DIRS),$(eval $(call PROGRAM_RULES,$(d),release,$(BIN)/$(notdir $(d)),$(BIN_STAMP))))
+# TOOL_LDFLAGS=-static links the host tools static (the VM scripts do).
+$(foreach d,$(TOOL_DIRS),$(eval $(call PROGRAM_RULES,$(d),release,$(BIN)/$(notdir $(d)),$(BIN_STAMP),$(TOOL_LDFLAGS))))
 $(foreach d,$(TOOL_DIRS),$(eval $(call PROGRAM_RULES,$(d),check,$(TESTBIN)/bin/$(notdir $(d)),$(TEST_STAMP))))
 $(foreach d,$(TEST_DIRS),$(eval $(call PROGRAM_RULES,$(d),check,$(TESTBIN)/$(notdir $(d)),$(TEST_STAMP),$(call GTEST_LINK,$(d)))))
 $(foreach d,$(BENCH_DIRS),$(eval $(call PROGRAM_RULES,$(d),release,$(BENCHBIN)/$(notdir $(d)),$(BENCH_STAMP))))
@@ -256,6 +270,12 @@ $(eval $(call PROGRAM_RULES,$(ROBOT_MAIN_DIR),check,$(TESTBIN)/bin/omnileap-fw,$
 $(eval $(call PROGRAM_RULES,$(ROBOT_MAIN_DIR),robot,$(ROBOT_BIN),,-static -s))
 TOOLS += $(BIN)/omnileap-fw
 TEST_TOOLS += $(TESTBIN)/bin/omnileap-fw
+endif
+# The robot binary never carries the simulator: no hil/, tools/ or tests/
+# module in its closure (tests/scripts/robot_binary_no_hil.sh checks the symbols).
+ROBOT_MODULES := $(call closure,$(ROBOT_MAIN_DIR))
+ifneq ($(filter hil/% tools/% tests/%,$(ROBOT_MODULES)),)
+$(error firmware/main/DEPS reaches $(filter hil/% tools/% tests/%,$(ROBOT_MODULES)): the robot binary may link only control/, drivers/, firmware/ and platform/)
 endif
 robot: $(ROBOT_BIN)
 	@echo "robot binary for $(ROBOT_CPU) ($(ROBOT_MARCH)): $(ROBOT_BIN), $$(stat -c %s $(ROBOT_BIN)) bytes"
@@ -284,7 +304,8 @@ second-config-tests: $(filter $(addprefix $(TESTBIN)/,$(SECOND_CONFIG_GROUPS)),$
 bench: $(BENCHES) $(CALLGRIND_BENCHES) $(TOOLS) $(BENCH_EXTRA_DEPS)
 	@bash tests/bench/run_bench.sh
 
-run: $(TOOLS)
+# The main job needs one tool: build that first (make tools builds the rest).
+run: $(BIN)/omnileap-sim
 	@bash tools/run-main-job.sh
 
 # Downloads (the VM's kernel and packages) live outside build/, so that

@@ -27,10 +27,14 @@ if [ -n "$hits" ]; then
   head -20 <<<"$hits" | sed 's/^/    /'
   exit 1
 fi
-# Linked libraries, from the build's own list: none from hil/.
-if [ -f firmware/main/LIBS ] && grep -qE '(^|[[:space:]])hil/' firmware/main/LIBS; then
-  echo "FAIL: firmware/main/LIBS names a hil/ module: $(cat firmware/main/LIBS)"; exit 1
-fi
+# Linked modules, from the build's own closure of firmware/main/DEPS: none
+# from hil/ (the Makefile also refuses to build such a robot binary).
+mods=$(make --no-print-directory -s print-ROBOT_MODULES 2>&1)
+case "$mods" in
+  "ROBOT_MODULES = "*) ;;
+  *) echo "FAIL: the build did not list the robot binary's modules: $mods"; exit 1 ;;
+esac
+if grep -qE '(^| )hil/' <<<"$mods"; then echo "FAIL: the robot binary links a hil/ module: $mods"; exit 1; fi
 # The same check on a binary that does link the model must find it.
 if [ -x "$sim" ]; then
   n=$(hil_symbols "$sim" | wc -l)
