@@ -1,6 +1,6 @@
 // The built-in model behind the emulated actuator boards and IMU, on the far
 // ends of five in-process CAN links (buses 0..3 the legs, bus 4 the IMU):
-// what `omnileap-fw --sim`, the firmware's tests and the firmware tick bench
+// what `omnileap-fw-sim --sim`, the firmware's tests and the firmware tick bench
 // put on the other side of the firmware's buses. Construct it statically or
 // as a member (it holds the simulator, ~tens of kB); no heap.
 #pragma once
