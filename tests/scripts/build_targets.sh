@@ -10,6 +10,8 @@
 #  - an AVX-512 robot target gets the GCC 12 header workaround, a robot
 #    target without AVX-512 does not, and host builds never do.
 set -u
+# Run make as a fresh top-level build, not as part of the make that runs the tests.
+unset MAKEFLAGS MFLAGS MAKELEVEL
 cd "$(dirname "$0")/../.." || exit 2
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }

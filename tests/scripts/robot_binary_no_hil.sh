@@ -7,6 +7,8 @@
 # which also catches anonymous-namespace and inline code). The host tool
 # omnileap-fw-sim links hil/ and must show both, so the check is known to see it.
 set -u
+# Run make as a fresh top-level build, not as part of the make that runs the tests.
+unset MAKEFLAGS MFLAGS MAKELEVEL
 BIN_DIR=${OMNILEAP_BIN:-build/bin}
 fw=$BIN_DIR/omnileap-fw
 sim=$BIN_DIR/omnileap-fw-sim
