@@ -7,7 +7,7 @@
 
 #include <cstddef>
 
-#include "control/takeoff/jump_command.hpp"
+#include "control/jump/jump_command.hpp"
 
 namespace omnileap::fw {
 

@@ -1,58 +1,14 @@
-// The level landing posture, the torque limiter and the flight odometry,
-// each against frames and numbers worked out by hand.
+// The torque limiter and the push/flight odometry, each against numbers
+// worked out by hand.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "control/flight/flight_controller.hpp"
 #include "control/jump/push_odometry.hpp"
 #include "control/jump/torque_limit.hpp"
 #include "control/kinematics/leg_kinematics.hpp"
 
 using namespace omnileap;
-
-namespace {
-Mat3 rotY(double a) { return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix(); }
-Mat3 rotX(double a) { return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix(); }
-Mat3 rotZ(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
-}  // namespace
-
-TEST(LevelLandingPosture, LevelBodyGivesTheBodyFramePosture) {
-  // R = I, yaw 0: the same feet as landingPosture() with the same shift.
-  const Vec3 v(0.2, -0.1, 0.0);
-  const flight::LandingPosture a = flight::landingPosture(v);
-  const flight::LandingPosture b = flight::levelLandingPosture(Mat3::Identity(), 0.0, flight::raibertShift(v));
-  ASSERT_TRUE(b.reachable);
-  for (int leg = 0; leg < 4; ++leg) EXPECT_LT((a.foot_body[leg] - b.foot_body[leg]).norm(), 1e-12);
-}
-
-TEST(LevelLandingPosture, PitchedAndRolledBodyStillPutsTheFeetUnderTheHipsInTheWorld) {
-  const auto& F = config::kFlight;
-  const double yaw = 0.7;
-  const Mat3 R = rotZ(yaw) * rotY(-0.13) * rotX(0.08);  // nose up 0.13 rad, rolled 0.08 rad
-  const Vec3 shift(0.012, -0.02, 0.0);
-  const flight::LandingPosture lp = flight::levelLandingPosture(R, yaw, shift);
-  ASSERT_TRUE(lp.reachable);
-  for (int leg = 0; leg < 4; ++leg) {
-    const kin::LegParams p = kin::legParams(leg);
-    // The joints reach the target (IK round trip) ...
-    const Vec3 foot_b = kin::footInBody(leg, lp.q.segment<3>(3 * leg));
-    EXPECT_LT((foot_b - lp.foot_body[leg]).norm(), 1e-9);
-    // ... and, seen in the world, the foot is landing_height below the body
-    // origin, under its hip in the heading frame, plus the shift.
-    const Vec3 w = R * foot_b;
-    EXPECT_NEAR(w.z(), -F.landing_height, 1e-9);
-    const Vec3 hip_heading = rotZ(yaw) * Vec3(p.abad_location.x(), p.abad_location.y() + p.side * p.l1, 0.0);
-    EXPECT_NEAR(w.x(), hip_heading.x() + shift.x(), 1e-9);
-    EXPECT_NEAR(w.y(), hip_heading.y() + shift.y(), 1e-9);
-  }
-  // A 0.13 rad nose-up pitch with the old body-frame posture would have put
-  // the feet 0.27 sin(0.13) = 3.5 cm ahead: the level posture removes that.
-  const flight::LandingPosture body_frame = flight::landingPosture(Vec3::Zero());
-  const Vec3 w_old = rotY(-0.13) * body_frame.foot_body[0];
-  EXPECT_NEAR(w_old.x() - kin::legParams(0).abad_location.x() * std::cos(0.13), F.landing_height * std::sin(0.13),
-              1e-9);
-}
 
 TEST(TorqueLimit, FeedForwardIsClampedSoThatTheSumStaysInside) {
   ActuatorCommand c{};

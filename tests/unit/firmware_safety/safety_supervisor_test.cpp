@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "firmware/safety/safety_supervisor.hpp"
-#include "tests/unit/safety/frame_check.hpp"
+#include "tests/unit/firmware_io/frame_check.hpp"
 
 using namespace omnileap;
 

@@ -1,4 +1,4 @@
-#include "control/safety/input_guard.hpp"
+#include "control/jump/input_guard.hpp"
 
 #include <algorithm>
 #include <cmath>

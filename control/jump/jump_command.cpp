@@ -1,4 +1,4 @@
-#include "control/takeoff/jump_command.hpp"
+#include "control/jump/jump_command.hpp"
 
 #include <algorithm>
 #include <cmath>

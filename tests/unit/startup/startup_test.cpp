@@ -10,7 +10,7 @@
 
 #include "firmware/safety/safety_supervisor.hpp"
 #include "firmware/startup/startup_sequence.hpp"
-#include "tests/unit/safety/frame_check.hpp"
+#include "tests/unit/firmware_io/frame_check.hpp"
 
 using namespace omnileap;
 using fw::StartupState;
