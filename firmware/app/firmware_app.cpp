@@ -12,7 +12,6 @@ const char* appModeName(AppMode m) {
 }
 
 namespace {
-// Bound in the same order as kStageTable's rows (StageId).
 SchedulerConfig schedConfig(void* self, SafeStateFn fn, int64_t wall_period_ns) {
   SchedulerConfig c;
   c.period_ns = wallPeriodNs(wall_period_ns);
@@ -41,12 +40,9 @@ FirmwareApp::FirmwareApp(can::CanBus* const (&buses)[kIoBuses], platform::Clock&
       io_(taps_.ptr),
       startup_(cfg.startup),
       sched_(clock, schedConfig(this, &FirmwareApp::onOverrunSafe, cfg.wall_period_ns)) {
-  const StageFn fns[kNumStages] = {&FirmwareApp::canRx,  &FirmwareApp::estimate, &FirmwareApp::plan,
-                                   &FirmwareApp::control, &FirmwareApp::safety,  &FirmwareApp::canTx,
-                                   &FirmwareApp::log,     &FirmwareApp::monitor};
   StageDef table[kNumStages];
   scaledStageTable(cfg.wall_period_ns, table);
-  sched_.addStages(table, fns, this);
+  sched_.addStages(table, this);
   startup_.start();
   AppStatus s;
   fillStatus(s);
@@ -72,7 +68,7 @@ void FirmwareApp::onOverrunSafe(void* self, int /*stage*/) {
   a->sup_.forceSafe(a->tick_);
 }
 
-void FirmwareApp::canRx(void* self) {
+void AppStages::canRx(void* self) {
   auto* a = static_cast<FirmwareApp*>(self);
   a->tick_ = int64_t(a->sched_.tickIndex());
   a->t_ = double(a->tick_) * (double(kT.period_ns) * 1e-9);
@@ -120,7 +116,7 @@ void FirmwareApp::runProgram(double t) {
 // The three controller stages together are JumpController::tick (bit-identical
 // commands, tested in control/jump): estimate, plan only when the estimate is
 // good, control always (in SAFE it emits the damping command).
-void FirmwareApp::estimate(void* self) {
+void AppStages::estimate(void* self) {
   auto* a = static_cast<FirmwareApp*>(self);
   a->estimate_ok_ = false;
   if (a->mode_ != AppMode::kRun) return;
@@ -130,7 +126,7 @@ void FirmwareApp::estimate(void* self) {
 // The jump program runs here, before planStage, so a command accepted this
 // tick is seen by this tick's phase schedule (as in tick()). command() only
 // looks at the phase, which estimateStage leaves alone unless it goes SAFE.
-void FirmwareApp::plan(void* self) {
+void AppStages::plan(void* self) {
   auto* a = static_cast<FirmwareApp*>(self);
   if (a->mode_ != AppMode::kRun) return;
   if (!a->estimate_ok_) {
@@ -141,13 +137,13 @@ void FirmwareApp::plan(void* self) {
   a->ctrl_.planStage(a->io_.sensors());
 }
 
-void FirmwareApp::control(void* self) {
+void AppStages::control(void* self) {
   auto* a = static_cast<FirmwareApp*>(self);
   if (a->mode_ != AppMode::kRun) return;
   a->ctrl_.controlStage(a->io_.sensors(), a->cmd_);
 }
 
-void FirmwareApp::safety(void* self) {
+void AppStages::safety(void* self) {
   auto* a = static_cast<FirmwareApp*>(self);
   a->out_ = nullptr;
   if (a->mode_ != AppMode::kRun) return;
@@ -155,7 +151,7 @@ void FirmwareApp::safety(void* self) {
   a->out_ = &a->sup_.step(a->io_.health(), ctrl_safe, a->cmd_);
 }
 
-void FirmwareApp::canTx(void* self) {
+void AppStages::canTx(void* self) {
   auto* a = static_cast<FirmwareApp*>(self);
   if (a->mode_ == AppMode::kRun) {
     if (a->out_) a->io_.send(*a->out_);
@@ -172,7 +168,7 @@ void FirmwareApp::canTx(void* self) {
   }
 }
 
-void FirmwareApp::log(void* self) {
+void AppStages::log(void* self) {
   auto* a = static_cast<FirmwareApp*>(self);
   if (!a->cfg_.rings || !a->cfg_.log_rows) return;
   StateRow r;
@@ -214,7 +210,7 @@ void FirmwareApp::fillStatus(AppStatus& s) const {
   s.missing_motors = missing;
 }
 
-void FirmwareApp::monitor(void* self) {
+void AppStages::monitor(void* self) {
   auto* a = static_cast<FirmwareApp*>(self);
   AppStatus s;
   a->fillStatus(s);

@@ -110,14 +110,8 @@ class FirmwareApp {
     Taps(can::CanBus* const (&buses)[kIoBuses], LogRings* rings, platform::Clock* clock);
   };
 
-  static void canRx(void* self);
-  static void estimate(void* self);
-  static void plan(void* self);
-  static void control(void* self);
-  static void safety(void* self);
-  static void canTx(void* self);
-  static void log(void* self);
-  static void monitor(void* self);
+  // The stage functions of kStageTable (stage_table.hpp).
+  friend struct AppStages;
   static void onOverrunSafe(void* self, int stage);
 
   void startupRx();

@@ -41,7 +41,7 @@ struct StageStats {
   uint64_t hist[kHistBuckets] = {};
   uint64_t overruns = 0;    // runs longer than the budget
   uint64_t consecutive_overruns = 0;
-  uint64_t skipped = 0;     // optional runs skipped because an earlier stage of the tick overran
+  uint64_t skipped = 0;     // skippable runs skipped because an earlier stage of the tick overran
   double mean_ns() const { return count ? double(sum_ns) / double(count) : 0.0; }
 };
 

@@ -8,12 +8,11 @@ Scheduler::Scheduler(platform::Clock& clock, const SchedulerConfig& cfg) : clock
   if (cfg_.period_ns <= 0) cfg_.period_ns = 1000000;
 }
 
-bool Scheduler::addStage(const StageDef& def, StageFn fn, void* ctx) {
-  if (n_ >= kMaxStages || fn == nullptr || def.rate_div < 1 || def.phase >= def.rate_div || def.budget_ns <= 0)
+bool Scheduler::addStage(const StageDef& def, void* ctx) {
+  if (n_ >= kMaxStages || def.fn == nullptr || def.rate_div < 1 || def.phase >= def.rate_div || def.budget_ns <= 0)
     return false;
   Slot& s = stages_[n_++];
   s.def = def;
-  s.fn = fn;
   s.ctx = ctx;
   s.work = StageStats{};
   s.cell.write(s.work);
@@ -47,18 +46,18 @@ int64_t Scheduler::runTick(int64_t ideal_start_ns) {
   int64_t t = clock_.now_ns();
   const int64_t start = t;
   const int64_t jitter = start - ideal_start_ns;
-  bool skip_optional = false;
+  bool skip_rest = false;
 
   for (int i = 0; i < n_; ++i) {
     Slot& s = stages_[i];
     s.ran_last = false;
     if (tick_ % s.def.rate_div != s.def.phase) continue;
-    if (skip_optional && s.def.optional) {
+    if (skip_rest && s.def.skippable()) {
       ++s.work.skipped;
       s.cell.write(s.work);
       continue;
     }
-    s.fn(s.ctx);
+    s.def.fn(s.ctx);
     const int64_t end = clock_.now_ns();
     const int64_t dur = end - t;
     t = end;
@@ -67,8 +66,8 @@ int64_t Scheduler::runTick(int64_t ideal_start_ns) {
     if (dur > s.def.budget_ns) {
       ++s.work.overruns;
       ++s.work.consecutive_overruns;
-      skip_optional = true;
-      if (!s.def.optional && s.work.consecutive_overruns == cfg_.max_consecutive_overruns) {
+      skip_rest = true;
+      if (s.def.policy == OverrunPolicy::kRequired && s.work.consecutive_overruns == cfg_.max_consecutive_overruns) {
         ++tick_work_.safe_state_entries;
         if (cfg_.on_safe_state) cfg_.on_safe_state(cfg_.safe_ctx, i);
       }

@@ -4,7 +4,7 @@
 // timing each with the Clock (one clock read between two stages: the end of
 // one is the start of the next). Policies on an overrun (run > budget):
 //  - always: the stage's overrun counter and consecutive-overrun count rise;
-//  - the optional stages after it in this tick are skipped (counted in their
+//  - the skippable stages after it in this tick are skipped (counted in their
 //    `skipped`), so the tick gives time back instead of piling up;
 //  - a required stage that overruns max_consecutive ticks in a row (its
 //    K-th consecutive overrun, exactly) calls the safe-state callback once;
@@ -39,13 +39,14 @@ class Scheduler {
  public:
   Scheduler(platform::Clock& clock, const SchedulerConfig& cfg);
 
-  // Adds a stage (table order = run order); false when full or invalid.
-  bool addStage(const StageDef& def, StageFn fn, void* ctx);
+  // Adds a stage (table order = run order); its function is def.fn, called
+  // with ctx. False when full or invalid.
+  bool addStage(const StageDef& def, void* ctx);
   // All stages of a table, each with the same context; false on any failure.
   template <int N>
-  bool addStages(const StageDef (&table)[N], const StageFn (&fns)[N], void* ctx) {
+  bool addStages(const StageDef (&table)[N], void* ctx) {
     for (int i = 0; i < N; ++i)
-      if (!addStage(table[i], fns[i], ctx)) return false;
+      if (!addStage(table[i], ctx)) return false;
     return true;
   }
 
@@ -76,7 +77,6 @@ class Scheduler {
  private:
   struct Slot {
     StageDef def{};
-    StageFn fn = nullptr;
     void* ctx = nullptr;
     StageStats work;
     SeqlockCell<StageStats> cell;

@@ -1,5 +1,5 @@
-// What the scheduler runs: a table of stages, each a plain function with a
-// context pointer (no std::function, no heap), its rate as a compile-time
+// What the scheduler runs: a table of stages, each row a plain function with
+// a context pointer (no std::function, no heap), its rate as a compile-time
 // integer divisor of the 1 kHz tick, its budget and its overrun policy.
 //
 // The firmware declares its stages in ONE constexpr table
@@ -15,12 +15,22 @@ inline constexpr int kMaxStages = 12;
 
 using StageFn = void (*)(void* ctx);
 
+// What an overrun of a stage does to it (scheduler.hpp has the whole policy).
+enum class OverrunPolicy : uint8_t {
+  kRequired,   // always runs; K consecutive overruns -> the safe-state callback
+  kSkippable,  // skipped for the rest of a tick after any overrun in it
+};
+
+// One row of a stage table: everything about a stage in one place, so
+// moving a row moves its name, function, rate, budget and policy together.
 struct StageDef {
   const char* name;
-  uint32_t rate_div;   // runs on ticks with (tick % rate_div) == phase; 1 = every tick, 2 = 500 Hz
-  uint32_t phase;      // < rate_div; spreads slow stages over ticks
-  int64_t budget_ns;   // a run longer than this is an overrun
-  bool optional;       // optional stages are skipped for the rest of a tick after any overrun in it
+  StageFn fn;            // called with the context given to Scheduler::addStage(s)
+  uint32_t rate_div;     // runs on ticks with (tick % rate_div) == phase; 1 = every tick, 2 = 500 Hz
+  uint32_t phase;        // < rate_div; spreads slow stages over ticks
+  int64_t budget_ns;     // a run longer than this is an overrun
+  OverrunPolicy policy;
+  constexpr bool skippable() const { return policy == OverrunPolicy::kSkippable; }
 };
 
 // Sum of the budgets of the stages that run on tick t.
@@ -61,10 +71,12 @@ constexpr int64_t worstTickBudget(const StageDef (&t)[N]) {
 }
 
 // Rates valid: 1 <= rate_div, phase < rate_div, rate_div divides ticks_per_second
-// (so every stage has a whole-number rate in Hz), budgets positive.
+// (so every stage has a whole-number rate in Hz), budgets positive, every
+// row has a function.
 template <int N>
 constexpr bool ratesValid(const StageDef (&t)[N], uint32_t ticks_per_second) {
   for (int i = 0; i < N; ++i) {
+    if (t[i].fn == nullptr) return false;
     if (t[i].rate_div < 1 || t[i].phase >= t[i].rate_div) return false;
     if (ticks_per_second % t[i].rate_div != 0) return false;
     if (t[i].budget_ns <= 0) return false;

@@ -102,7 +102,7 @@ void Recorder::fillReport(TimingReport& r) {
     StageReport sr;
     sr.name = s.stage(i).name;
     sr.budget_ns = s.stage(i).budget_ns;
-    sr.optional = s.stage(i).optional;
+    sr.optional = s.stage(i).skippable();
     fw::StageStats ss;
     s.readStage(i, ss);
     sr.overruns = ss.overruns;

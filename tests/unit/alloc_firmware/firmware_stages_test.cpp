@@ -38,7 +38,7 @@ TEST(FirmwareStages, TableOrderIsCanRxEstimatePlanControlSafetyCanTxLogMonitor) 
   ASSERT_EQ(app.scheduler().stageCount(), 8);
   for (int i = 0; i < 8; ++i) EXPECT_STREQ(app.scheduler().stage(i).name, want[i]) << i;
   // Only the two logging stages may be skipped after an overrun.
-  for (int i = 0; i < 8; ++i) EXPECT_EQ(app.scheduler().stage(i).optional, i >= 6) << want[i];
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(app.scheduler().stage(i).skippable(), i >= 6) << want[i];
 }
 
 TEST(FirmwareStages, SafeEstimateSkipsPlanButControlStillSendsDamping) {

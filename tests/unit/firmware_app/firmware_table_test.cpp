@@ -2,11 +2,11 @@
 // scheduler with a fake clock: budgets summed by hand from timing_params.hpp,
 // and the overrun policy on the real rows: the estimate stage overrunning
 // K = 3 ticks in a row calls the safe state exactly once, on the 3rd, naming
-// estimate; the optional log/monitor rows after it are skipped in those
+// estimate; the skippable log/monitor rows after it are skipped in those
 // ticks; the required plan/control/safety/can_tx rows still run.
 #include <gtest/gtest.h>
 
-#include "fake_clock.hpp"
+#include "tests/unit/scheduler/fake_clock.hpp"
 #include "firmware/app/stage_table.hpp"
 #include "firmware/scheduler/scheduler.hpp"
 
@@ -50,7 +50,9 @@ TEST(FirmwareTable, EstimateOverrunningThreeTicksInARowForcesSafeOnce) {
   for (int i = 0; i < kNumStages; ++i) {
     st[i].clock = &c;
     st[i].costs = {1000};  // 1 us: inside every budget
-    ASSERT_TRUE(s.addStage(kStageTable[i], &FakeStage::run, &st[i])) << kStageTable[i].name;
+    StageDef row = kStageTable[i];
+    row.fn = &FakeStage::run;  // the real row with a fake cost
+    ASSERT_TRUE(s.addStage(row, &st[i])) << row.name;
   }
   // estimate: 150 us (> its 100 us budget) on ticks 1, 2, 3; 1 us otherwise.
   st[kStageEstimate].costs = {1000, 150000, 150000, 150000, 1000, 1000};
@@ -81,7 +83,8 @@ TEST(FirmwareTable, WallTickScalesEveryBudgetByHand) {
     EXPECT_STREQ(t[i].name, kStageTable[i].name);
     EXPECT_EQ(t[i].budget_ns, want_us[i] * 1000) << t[i].name;
     EXPECT_EQ(t[i].rate_div, kStageTable[i].rate_div);
-    EXPECT_EQ(t[i].optional, kStageTable[i].optional);
+    EXPECT_EQ(t[i].policy, kStageTable[i].policy);
+    EXPECT_EQ(t[i].fn, kStageTable[i].fn);
   }
   EXPECT_EQ(worstTickBudget(t), 2800000);
   scaledStageTable(500000, t);  // faster than real: not allowed, the real table
@@ -107,7 +110,8 @@ TEST(FirmwareTable, ScaledTableKeepsTheOverrunPolicy) {
   for (int i = 0; i < kNumStages; ++i) {
     st[i].clock = &c;
     st[i].costs = {1000};
-    ASSERT_TRUE(s.addStage(t[i], &FakeStage::run, &st[i])) << t[i].name;
+    t[i].fn = &FakeStage::run;
+    ASSERT_TRUE(s.addStage(t[i], &st[i])) << t[i].name;
   }
   st[kStageEstimate].costs = {150000, 150000, 150000, 450000, 450000, 450000};
   int64_t ideal = 0;

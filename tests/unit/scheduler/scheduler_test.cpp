@@ -26,9 +26,12 @@ struct SafeLog {
   }
 };
 
-StageDef def(const char* name, uint32_t div, uint32_t phase, int64_t budget, bool optional) {
-  return StageDef{name, div, phase, budget, optional};
+constexpr OverrunPolicy kReq = OverrunPolicy::kRequired;
+constexpr OverrunPolicy kSkip = OverrunPolicy::kSkippable;
+StageDef def(const char* name, uint32_t div, uint32_t phase, int64_t budget, OverrunPolicy policy, StageFn fn) {
+  return StageDef{name, fn, div, phase, budget, policy};
 }
+void noop(void*) {}
 
 // Runs n ticks, each starting exactly on its ideal time.
 void runTicks(Scheduler& s, FakeClock& c, int n) {
@@ -58,19 +61,21 @@ TEST(Histogram, BucketEdges) {
 
 TEST(StageTable, CompileTimeChecks) {
   // 1 kHz stage 100 us, 500 Hz phase 0 200 us, 500 Hz phase 1 300 us, 10 Hz 50 us.
-  constexpr StageDef t[] = {{"a", 1, 0, 100, false}, {"b", 2, 0, 200, false}, {"c", 2, 1, 300, false},
-                            {"d", 100, 0, 50, true}};
+  constexpr StageDef t[] = {{"a", &noop, 1, 0, 100, kReq}, {"b", &noop, 2, 0, 200, kReq}, {"c", &noop, 2, 1, 300, kReq},
+                            {"d", &noop, 100, 0, 50, kSkip}};
   static_assert(ratesValid(t, 1000), "valid table");
   static_assert(hyperperiod(t) == 100, "lcm(1,2,2,100)");
   static_assert(budgetOfTick(t, 0) == 100 + 200 + 50, "tick 0: a, b, d");
   static_assert(budgetOfTick(t, 1) == 100 + 300, "tick 1: a, c");
   static_assert(worstTickBudget(t) == 400, "worst is an odd tick");
-  constexpr StageDef bad_phase[] = {{"x", 2, 2, 10, false}};
+  constexpr StageDef bad_phase[] = {{"x", &noop, 2, 2, 10, kReq}};
   static_assert(!ratesValid(bad_phase, 1000), "phase must be < rate_div");
-  constexpr StageDef bad_div[] = {{"x", 3, 0, 10, false}};
+  constexpr StageDef bad_div[] = {{"x", &noop, 3, 0, 10, kReq}};
   static_assert(!ratesValid(bad_div, 1000), "3 does not divide 1000");
-  constexpr StageDef lcm[] = {{"x", 4, 0, 10, false}, {"y", 10, 0, 10, false}};
+  constexpr StageDef lcm[] = {{"x", &noop, 4, 0, 10, kReq}, {"y", &noop, 10, 0, 10, kReq}};
   static_assert(hyperperiod(lcm) == 20, "lcm(4,10)");
+  constexpr StageDef no_fn[] = {{"x", nullptr, 1, 0, 10, kReq}};
+  static_assert(!ratesValid(no_fn, 1000), "every row needs a function");
   SUCCEED();
 }
 
@@ -79,12 +84,12 @@ TEST(Scheduler, RejectsBadStages) {
   Scheduler s(c, SchedulerConfig{});
   FakeStage f;
   f.clock = &c;
-  EXPECT_FALSE(s.addStage(def("x", 0, 0, 10, false), &FakeStage::run, &f));
-  EXPECT_FALSE(s.addStage(def("x", 2, 2, 10, false), &FakeStage::run, &f));
-  EXPECT_FALSE(s.addStage(def("x", 1, 0, 0, false), &FakeStage::run, &f));
-  EXPECT_FALSE(s.addStage(def("x", 1, 0, 10, false), nullptr, &f));
-  for (int i = 0; i < kMaxStages; ++i) EXPECT_TRUE(s.addStage(def("x", 1, 0, 10, false), &FakeStage::run, &f));
-  EXPECT_FALSE(s.addStage(def("x", 1, 0, 10, false), &FakeStage::run, &f));
+  EXPECT_FALSE(s.addStage(def("x", 0, 0, 10, kReq, &FakeStage::run), &f));
+  EXPECT_FALSE(s.addStage(def("x", 2, 2, 10, kReq, &FakeStage::run), &f));
+  EXPECT_FALSE(s.addStage(def("x", 1, 0, 0, kReq, &FakeStage::run), &f));
+  EXPECT_FALSE(s.addStage(def("x", 1, 0, 10, kReq, nullptr), &f));
+  for (int i = 0; i < kMaxStages; ++i) EXPECT_TRUE(s.addStage(def("x", 1, 0, 10, kReq, &FakeStage::run), &f));
+  EXPECT_FALSE(s.addStage(def("x", 1, 0, 10, kReq, &FakeStage::run), &f));
 }
 
 TEST(Scheduler, RatesRunOnTheirTicks) {
@@ -97,10 +102,10 @@ TEST(Scheduler, RatesRunOnTheirTicks) {
   }
   uint64_t tick = 0;
   for (FakeStage* f : {&every, &even, &odd, &tenth}) f->tick_of = &tick;
-  ASSERT_TRUE(s.addStage(def("every", 1, 0, 5000, false), &FakeStage::run, &every));
-  ASSERT_TRUE(s.addStage(def("wbc500", 2, 0, 5000, false), &FakeStage::run, &even));
-  ASSERT_TRUE(s.addStage(def("odd500", 2, 1, 5000, false), &FakeStage::run, &odd));
-  ASSERT_TRUE(s.addStage(def("ten", 10, 3, 5000, true), &FakeStage::run, &tenth));
+  ASSERT_TRUE(s.addStage(def("every", 1, 0, 5000, kReq, &FakeStage::run), &every));
+  ASSERT_TRUE(s.addStage(def("wbc500", 2, 0, 5000, kReq, &FakeStage::run), &even));
+  ASSERT_TRUE(s.addStage(def("odd500", 2, 1, 5000, kReq, &FakeStage::run), &odd));
+  ASSERT_TRUE(s.addStage(def("ten", 10, 3, 5000, kSkip, &FakeStage::run), &tenth));
   for (int i = 0; i < 20; ++i) {
     tick = s.tickIndex();
     const int64_t ideal = int64_t(tick) * kPeriod;
@@ -127,8 +132,8 @@ TEST(Scheduler, CountersExactForScriptedCosts) {
   a.clock = b.clock = &c;
   a.costs = {500, 1500, 3000, 1500};
   b.costs = {7000};
-  ASSERT_TRUE(s.addStage(def("a", 1, 0, 100000, false), &FakeStage::run, &a));
-  ASSERT_TRUE(s.addStage(def("b", 1, 0, 100000, false), &FakeStage::run, &b));
+  ASSERT_TRUE(s.addStage(def("a", 1, 0, 100000, kReq, &FakeStage::run), &a));
+  ASSERT_TRUE(s.addStage(def("b", 1, 0, 100000, kReq, &FakeStage::run), &b));
   runTicks(s, c, 4);
   StageStats st;
   s.readStage(0, st);
@@ -161,7 +166,7 @@ TEST(Scheduler, OverrunIsStrictlyLongerThanBudget) {
   FakeStage a;
   a.clock = &c;
   a.costs = {1000, 1001, 999, 5000, 1000};
-  ASSERT_TRUE(s.addStage(def("a", 1, 0, 1000, true), &FakeStage::run, &a));
+  ASSERT_TRUE(s.addStage(def("a", 1, 0, 1000, kSkip, &FakeStage::run), &a));
   runTicks(s, c, 5);
   EXPECT_EQ(s.stageWork(0).overruns, 2u);  // 1001 and 5000
   EXPECT_EQ(s.stageWork(0).consecutive_overruns, 0u);
@@ -176,11 +181,11 @@ TEST(Scheduler, OverrunSkipsLaterOptionalStagesOfThatTickOnly) {
     f->costs = {100};
   }
   req.costs = {2000, 100};  // overruns on its first run only
-  ASSERT_TRUE(s.addStage(def("opt_before", 1, 0, 1000, true), &FakeStage::run, &opt_before));
-  ASSERT_TRUE(s.addStage(def("req", 1, 0, 1000, false), &FakeStage::run, &req));
-  ASSERT_TRUE(s.addStage(def("opt_after", 1, 0, 1000, true), &FakeStage::run, &opt_after));
-  ASSERT_TRUE(s.addStage(def("req_after", 1, 0, 1000, false), &FakeStage::run, &req_after));
-  ASSERT_TRUE(s.addStage(def("opt_last", 1, 0, 1000, true), &FakeStage::run, &opt_last));
+  ASSERT_TRUE(s.addStage(def("opt_before", 1, 0, 1000, kSkip, &FakeStage::run), &opt_before));
+  ASSERT_TRUE(s.addStage(def("req", 1, 0, 1000, kReq, &FakeStage::run), &req));
+  ASSERT_TRUE(s.addStage(def("opt_after", 1, 0, 1000, kSkip, &FakeStage::run), &opt_after));
+  ASSERT_TRUE(s.addStage(def("req_after", 1, 0, 1000, kReq, &FakeStage::run), &req_after));
+  ASSERT_TRUE(s.addStage(def("opt_last", 1, 0, 1000, kSkip, &FakeStage::run), &opt_last));
   runTicks(s, c, 1);
   EXPECT_EQ(opt_before.runs, 1);
   EXPECT_EQ(req.runs, 1);
@@ -203,8 +208,8 @@ TEST(Scheduler, OptionalOverrunAlsoSkipsLaterOptionals) {
   FakeStage o1, o2;
   o1.clock = o2.clock = &c;
   o1.costs = {5000};
-  ASSERT_TRUE(s.addStage(def("o1", 1, 0, 1000, true), &FakeStage::run, &o1));
-  ASSERT_TRUE(s.addStage(def("o2", 1, 0, 1000, true), &FakeStage::run, &o2));
+  ASSERT_TRUE(s.addStage(def("o1", 1, 0, 1000, kSkip, &FakeStage::run), &o1));
+  ASSERT_TRUE(s.addStage(def("o2", 1, 0, 1000, kSkip, &FakeStage::run), &o2));
   runTicks(s, c, 3);
   EXPECT_EQ(o1.runs, 3);
   EXPECT_EQ(o2.runs, 0);
@@ -225,9 +230,9 @@ TEST(Scheduler, SafeStateExactlyOnKthConsecutiveRequiredOverrun) {
   // tick:      0     1     2    3     4     5     6     7     8    9     10    11
   req.costs = {2000, 2000, 500, 2000, 2000, 2000, 2000, 2000, 500, 2000, 2000, 2000};
   opt.costs = {5000};  // an optional stage overrunning every tick never triggers the safe state
-  ASSERT_TRUE(s.addStage(def("pre", 1, 0, 1000, false), &FakeStage::run, &pre));
-  ASSERT_TRUE(s.addStage(def("req", 1, 0, 1000, false), &FakeStage::run, &req));
-  ASSERT_TRUE(s.addStage(def("opt", 1, 0, 1000, true), &FakeStage::run, &opt));
+  ASSERT_TRUE(s.addStage(def("pre", 1, 0, 1000, kReq, &FakeStage::run), &pre));
+  ASSERT_TRUE(s.addStage(def("req", 1, 0, 1000, kReq, &FakeStage::run), &req));
+  ASSERT_TRUE(s.addStage(def("opt", 1, 0, 1000, kSkip, &FakeStage::run), &opt));
   for (int t = 0; t < 12; ++t) {
     runTicks(s, c, 1);
     const int want = t < 5 ? 0 : t < 11 ? 1 : 2;
@@ -247,7 +252,7 @@ TEST(Scheduler, JitterAndMissedTicks) {
   FakeStage a;
   a.clock = &c;
   a.costs = {10000};
-  ASSERT_TRUE(s.addStage(def("a", 1, 0, 100000, false), &FakeStage::run, &a));
+  ASSERT_TRUE(s.addStage(def("a", 1, 0, 100000, kReq, &FakeStage::run), &a));
   int64_t ideal = 0;
   // Tick 0 on time.
   c.set(0);
@@ -295,7 +300,7 @@ TEST(Scheduler, ClearConsecutiveRestartsK) {
   FakeStage r;
   r.clock = &c;
   r.costs = {2000};
-  ASSERT_TRUE(s.addStage(def("r", 1, 0, 1000, false), &FakeStage::run, &r));
+  ASSERT_TRUE(s.addStage(def("r", 1, 0, 1000, kReq, &FakeStage::run), &r));
   runTicks(s, c, 1);
   s.clearConsecutive();
   runTicks(s, c, 1);

@@ -44,7 +44,7 @@ TEST(Seqlock, ReaderNeverSeesATornSnapshot) {
   test::FakeClock clock;
   Scheduler s(clock, SchedulerConfig{});
   CostStage st{&clock};
-  ASSERT_TRUE(s.addStage(StageDef{"s", 1, 0, 4500, true}, &CostStage::run, &st));
+  ASSERT_TRUE(s.addStage(StageDef{"s", &CostStage::run, 1, 0, 4500, OverrunPolicy::kSkippable}, &st));
   constexpr uint64_t kTicks = 300000;
   std::atomic<bool> done{false};
   std::atomic<bool> reader_started{false};
