@@ -1,6 +1,5 @@
 #include "control/jump/input_guard.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace omnileap::jump {
@@ -23,14 +22,15 @@ const char* toString(SafeReason r) {
 
 SafeReason checkSensors(const SensorData& s) {
   const auto& J = config::kJump;
+  const auto& I = config::kImuLimits;  // shared with the firmware supervisor
   const auto& L = config::kRobot.limits;
   if (!std::isfinite(s.time) || !s.joints.q.allFinite() || !s.joints.qd.allFinite() ||
       !s.joints.tau.allFinite() || !s.imu.orientation.coeffs().allFinite() || !s.imu.gyro.allFinite() ||
       !s.imu.accel.allFinite())
     return SafeReason::kNonFiniteSensor;
-  if (std::abs(s.imu.orientation.norm() - 1.0) > J.max_quat_norm_error) return SafeReason::kBadQuaternion;
-  if (s.imu.gyro.cwiseAbs().maxCoeff() > J.max_abs_gyro) return SafeReason::kGyroOutOfRange;
-  if (s.imu.accel.cwiseAbs().maxCoeff() > J.max_abs_accel) return SafeReason::kAccelOutOfRange;
+  if (std::abs(s.imu.orientation.norm() - 1.0) > I.max_quat_norm_error) return SafeReason::kBadQuaternion;
+  if (s.imu.gyro.cwiseAbs().maxCoeff() > I.max_gyro) return SafeReason::kGyroOutOfRange;
+  if (s.imu.accel.cwiseAbs().maxCoeff() > I.max_accel) return SafeReason::kAccelOutOfRange;
   for (int i = 0; i < kNumJoints; ++i) {
     const int j = i % kJointsPerLeg;
     if (s.joints.q[i] < L.q_min[j] - J.joint_limit_margin || s.joints.q[i] > L.q_max[j] + J.joint_limit_margin)
@@ -44,33 +44,28 @@ SafeReason checkSensors(const SensorData& s) {
   return SafeReason::kNone;
 }
 
-void dampingCommand(ActuatorCommand& out) {
-  for (auto& c : out.joint) {
-    c.q_ref = 0.0;
-    c.qd_ref = 0.0;
-    c.kp = 0.0;
-    c.kd = config::kJump.safe_kd;
-    c.tau_ff = 0.0;
-  }
-}
-
-bool clampCommand(ActuatorCommand& cmd) {
+namespace {
+constexpr CommandBounds makeOutputBounds() {
   const auto& P = config::kProtocol;
   const auto& L = config::kRobot.limits;
-  for (const auto& c : cmd.joint)
-    if (!std::isfinite(c.q_ref) || !std::isfinite(c.qd_ref) || !std::isfinite(c.kp) || !std::isfinite(c.kd) ||
-        !std::isfinite(c.tau_ff))
-      return false;
-  for (int i = 0; i < kNumJoints; ++i) {
-    auto& c = cmd.joint[i];
-    const double tmax = L.tau_max[i % kJointsPerLeg];
-    c.tau_ff = std::clamp(c.tau_ff, -tmax, tmax);
-    c.kp = std::clamp(c.kp, P.kp_min, P.kp_max);
-    c.kd = std::clamp(c.kd, P.kd_min, P.kd_max);
-    c.q_ref = std::clamp(c.q_ref, P.p_min, P.p_max);
-    c.qd_ref = std::clamp(c.qd_ref, P.v_min, P.v_max);
+  CommandBounds b{};
+  for (int k = 0; k < kJointsPerLeg; ++k) {
+    JointCommandBounds& r = b.joint[k];
+    r.q_ref = FieldRange{P.p_min, P.p_max};
+    r.qd_ref = FieldRange{P.v_min, P.v_max};
+    r.kp = FieldRange{P.kp_min, P.kp_max};
+    r.kd = FieldRange{P.kd_min, P.kd_max};
+    r.tau_ff = FieldRange{-L.tau_max[k], L.tau_max[k]};
   }
-  return true;
+  return b;
 }
+constexpr CommandBounds kOutputBounds = makeOutputBounds();
+}  // namespace
+
+const CommandBounds& outputBounds() { return kOutputBounds; }
+
+void dampingCommand(ActuatorCommand& out) { dampedCommand(out, kOutputBounds, config::kJump.safe_kd); }
+
+bool clampCommand(ActuatorCommand& cmd) { return limitCommand(cmd, kOutputBounds, config::kJump.safe_kd).non_finite == 0; }
 
 }  // namespace omnileap::jump

@@ -3,6 +3,7 @@
 // Nothing non-finite ever leaves the controller.
 #pragma once
 
+#include "control/common/command_limits.hpp"
 #include "control/common/robot_io.hpp"
 
 namespace omnileap::jump {
@@ -24,12 +25,18 @@ const char* toString(SafeReason r);
 // Checks one tick's sensor data; kNone when it is usable.
 SafeReason checkSensors(const SensorData& s);
 
-// Zero torque, zero stiffness, damping safe_kd: the robot sags softly.
+// The controller's output bounds: every field inside the actuator protocol's
+// range, |tau_ff| <= the joint's tau_max. (The firmware supervisor clamps
+// again, tighter, with the same functions: firmware/safety/command_limiter.)
+const CommandBounds& outputBounds();
+
+// Zero torque, zero stiffness, damping kJump.safe_kd: the robot sags softly
+// (omnileap::dampedCommand with outputBounds(); q_ref 0).
 void dampingCommand(ActuatorCommand& out);
 
-// Clamps a command into the configured limits (|tau_ff| <= tau_max, gains
-// non-negative and within the protocol's range). Returns false (and leaves
-// the command untouched) if any field is non-finite.
+// Clamps a command into outputBounds() (omnileap::limitCommand). Returns
+// false if any field was non-finite (that joint is then the damped joint;
+// the controller goes SAFE and sends dampingCommand).
 bool clampCommand(ActuatorCommand& cmd);
 
 }  // namespace omnileap::jump

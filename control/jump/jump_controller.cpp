@@ -264,7 +264,7 @@ void JumpController::planStage(const SensorData& s) {
 
 void JumpController::controlStage(const SensorData& s, ActuatorCommand& out) {
   const double t = s.time;
-  const long wbc_every = long(config::kJump.wbc_period_ticks);
+  const long wbc_every = config::kJump.wbc_period_ticks;
   const bool phase_changed = (status_.phase_start == t);
   switch (status_.phase) {
     case Phase::kStand:

@@ -15,8 +15,8 @@ const char* faultName(uint32_t bits) {
 }
 
 SafetySupervisor::SafetySupervisor(const config::SafetyParams& p, const config::JointLimits& lim)
-    : p_(p), lim_(lim) {
-  dampedCommand(out_, p_, lim_);
+    : p_(p), lim_(lim), bounds_(safetyBounds(p, lim)) {
+  omnileap::dampedCommand(out_, bounds_, p_.safe_kd);
 }
 
 void SafetySupervisor::arm(int64_t tick) {
@@ -52,8 +52,8 @@ uint32_t SafetySupervisor::faultsAndWhere(const IoHealth& h, bool controller_saf
     const ImuSample& s = h.imu;
     const double n = s.orientation.norm();
     const bool finite = std::isfinite(n) && s.gyro.allFinite() && s.accel.allFinite();
-    if (!finite || std::fabs(n - 1.0) > p_.imu_max_quat_norm_error ||
-        s.gyro.cwiseAbs().maxCoeff() > p_.imu_max_gyro || s.accel.cwiseAbs().maxCoeff() > p_.imu_max_accel)
+    if (!finite || std::fabs(n - 1.0) > p_.imu.max_quat_norm_error ||
+        s.gyro.cwiseAbs().maxCoeff() > p_.imu.max_gyro || s.accel.cwiseAbs().maxCoeff() > p_.imu.max_accel)
       f |= kFaultImuImplausible;
   }
   return f;
@@ -95,12 +95,12 @@ uint32_t SafetySupervisor::update(const IoHealth& h, bool controller_safe, const
 
 const ActuatorCommand& SafetySupervisor::filter(const ActuatorCommand& in) {
   if (safe_) {
-    dampedCommand(out_, p_, lim_);
+    omnileap::dampedCommand(out_, bounds_, p_.safe_kd);
     limit_ = LimitReport{};
     return out_;
   }
   out_ = in;
-  limit_ = limitCommand(out_, p_, lim_);
+  limit_ = omnileap::limitCommand(out_, bounds_, p_.safe_kd);
   return out_;
 }
 

@@ -84,6 +84,7 @@ class SafetySupervisor {
 
   config::SafetyParams p_;
   config::JointLimits lim_;
+  CommandBounds bounds_;  // safetyBounds(p_, lim_), computed once
   bool armed_ = false;
   int64_t arm_tick_ = 0;
   bool safe_ = false;

@@ -20,7 +20,38 @@ struct ImuCanParams {
 // motor IDs and the master ID so they never collide with actuator traffic.
 // Bus 4 = a fifth, IMU-only bus: three frames per 1 ms sample (~330 bits)
 // do not fit on a motor bus that is already 62-75 % loaded at 1 Mbit/s.
-inline constexpr ImuCanParams kImuCan{4, 0x100u, 0x101u, 0x102u, 34.906585039886590, 156.90640};
+constexpr ImuCanParams makeImuCan() {
+  ImuCanParams p{};
+  p.bus = 4;
+  p.quat_id = 0x100u;
+  p.gyro_id = 0x101u;
+  p.accel_id = 0x102u;
+  p.gyro_range = 34.906585039886590;  // 2000 deg/s
+  p.accel_range = 156.90640;          // 16 g
+  return p;
+}
+inline constexpr ImuCanParams kImuCan = makeImuCan();
+
+// IMU plausibility: a sample beyond any of these is a fault. The ONE source
+// for both users: the controller's input guard (control/jump/input_guard,
+// -> SAFE) and the firmware supervisor (firmware/safety, -> safe state).
+struct ImuLimitParams {
+  double max_gyro;             // rad/s, any axis
+  double max_accel;            // m/s^2, any axis
+  double max_quat_norm_error;  // | |q| - 1 |
+};
+// Inside the wire's full scale (kImuCan: 34.9 rad/s, 156.9 m/s^2), so a
+// decoded sample can reach them: a reading near saturation is a fault.
+constexpr ImuLimitParams makeImuLimits() {
+  ImuLimitParams p{};
+  p.max_gyro = 30.0;
+  p.max_accel = 150.0;
+  p.max_quat_norm_error = 0.1;
+  return p;
+}
+inline constexpr ImuLimitParams kImuLimits = makeImuLimits();
+static_assert(kImuLimits.max_gyro < kImuCan.gyro_range && kImuLimits.max_accel < kImuCan.accel_range,
+              "IMU limits beyond the wire's range could never trip on a decoded sample");
 
 // CAN buses (drivers/can/, drivers/slcan/; see drivers/can/README.md).
 struct CanBusParams {
@@ -32,6 +63,17 @@ struct CanBusParams {
   bool slcan_timestamps;        // send Z1 (adapter ms stamps on received frames)
   unsigned slcan_uart_baud;     // termios speed; USB CDC adapters ignore it
 };
-inline constexpr CanBusParams kCanBus{false, true, 0, 8, 50, false, 115200u};
+constexpr CanBusParams makeCanBus() {
+  CanBusParams p{};
+  p.deliver_error_frames = false;
+  p.socketcan_loopback = true;
+  p.socketcan_rcvbuf = 0;
+  p.slcan_bitrate_code = 8;
+  p.slcan_answer_timeout_ms = 50;
+  p.slcan_timestamps = false;
+  p.slcan_uart_baud = 115200u;
+  return p;
+}
+inline constexpr CanBusParams kCanBus = makeCanBus();
 
 }  // namespace omnileap::config

@@ -13,6 +13,18 @@
 
 namespace omnileap::config {
 
+// Every default below is built by a constexpr make*() function that sets
+// each member by name, one per line (p.field = value;), never by position:
+// reordering or inserting a member cannot move a value to another field.
+// setAll fills a fixed-size array member; the number of values must match
+// the array's length exactly (a short list would silently zero the rest).
+template <class T, int N, class... A>
+constexpr void setAll(T (&dst)[N], A... v) {
+  static_assert(int(sizeof...(A)) == N, "setAll: one value per array element");
+  const T src[N] = {T(v)...};
+  for (int i = 0; i < N; ++i) dst[i] = src[i];
+}
+
 inline constexpr int kNumLegs = 4;
 inline constexpr int kJointsPerLeg = 3;
 inline constexpr int kNumJoints = kNumLegs * kJointsPerLeg;

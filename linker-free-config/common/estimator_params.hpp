@@ -13,7 +13,15 @@ struct EstimatorParams {
   double nominal_dt;        // s, used when the time stamps are unusable
 };
 
-inline constexpr EstimatorParams kEstimator{0.2, 0.05, 20.0, 0.001};
+constexpr EstimatorParams makeEstimator() {
+  EstimatorParams p{};
+  p.velocity_gain = 0.2;
+  p.position_gain = 0.05;
+  p.touchdown_force = 20.0;
+  p.nominal_dt = 0.001;
+  return p;
+}
+inline constexpr EstimatorParams kEstimator = makeEstimator();
 
 
 // Linear Kalman filter estimator (control/estimator/kalman_estimator.hpp).
@@ -59,18 +67,21 @@ struct KalmanEstimatorParams {
   double initial_velocity_std;
 };
 
-inline constexpr KalmanEstimatorParams kKalmanEstimator{
-    0.5,     // accel_std
-    1.0e-5,  // position_process_std
-    1.0e-4,  // foot_process_std
-    2.0e-3,  // foot_position_std
-    0.1,     // foot_velocity_std
-    2.0e-3,  // foot_height_std
-    0.01,    // trust_ramp_s
-    100.0,   // suspect_variance_factor
-    3.0,     // slip_gate
-    0.01,    // initial_position_std
-    0.1,     // initial_velocity_std
-};
+constexpr KalmanEstimatorParams makeKalmanEstimator() {
+  KalmanEstimatorParams p{};
+  p.accel_std = 0.5;
+  p.position_process_std = 1.0e-5;
+  p.foot_process_std = 1.0e-4;
+  p.foot_position_std = 2.0e-3;
+  p.foot_velocity_std = 0.1;
+  p.foot_height_std = 2.0e-3;
+  p.trust_ramp_s = 0.01;
+  p.suspect_variance_factor = 100.0;
+  p.slip_gate = 3.0;
+  p.initial_position_std = 0.01;
+  p.initial_velocity_std = 0.1;
+  return p;
+}
+inline constexpr KalmanEstimatorParams kKalmanEstimator = makeKalmanEstimator();
 
 }  // namespace omnileap::config

@@ -21,14 +21,17 @@ struct FlightParams {
   double landing_correction_max;
 };
 
-inline constexpr FlightParams kFlight{
-    {20.0, 20.0, 20.0},
-    {0.6, 0.6, 0.6},
-    0.27,
-    0.08,
-    0.06,
-    0.0,
-    0.07,
-};
+constexpr FlightParams makeFlight() {
+  FlightParams p{};
+  setAll(p.kp, 20.0, 20.0, 20.0);
+  setAll(p.kd, 0.6, 0.6, 0.6);
+  p.landing_height = 0.27;
+  p.raibert_gain = 0.08;
+  p.max_placement_shift = 0.06;
+  p.foot_width_extra = 0.0;
+  p.landing_correction_max = 0.07;
+  return p;
+}
+inline constexpr FlightParams kFlight = makeFlight();
 
 }  // namespace omnileap::config

@@ -1,8 +1,9 @@
 // Parameters of the jump phase machine (control/jump/): phase durations, the
 // mapping of a jump command into Table I's take-off box, and the bad-input
-// thresholds. Types and Mini Cheetah defaults, namespace omnileap::config.
+// thresholds (the IMU's are config::kImuLimits, can_params.hpp). Types and Mini Cheetah defaults, namespace omnileap::config.
 #pragma once
 
+#include "common/can_params.hpp"
 #include "common/config_types.hpp"
 
 namespace omnileap::config {
@@ -17,11 +18,9 @@ struct JumpParams {
   double max_push_yaw;        // rad, yaw turned during the push
   double max_takeoff_yaw_rate;// rad/s, yaw rate at take-off (carried through the flight)
   double stand_height;        // m, body height in STAND
-  double wbc_period_ticks;    // WBC runs every N controller ticks (500 Hz at 1 kHz)
-  // Bad input: beyond these the controller goes SAFE.
-  double max_abs_gyro;        // rad/s
-  double max_abs_accel;       // m/s^2 per axis (a 16 g IMU saturates there)
-  double max_quat_norm_error; // | |q| - 1 |
+  int wbc_period_ticks;       // WBC runs every N controller ticks (500 Hz at 1 kHz)
+  // Bad input: beyond these the controller goes SAFE (and beyond
+  // config::kImuLimits, shared with the firmware supervisor).
   double joint_limit_margin;  // rad beyond the configured joint range
   double max_tilt;            // rad, roll or pitch beyond which the robot is unsafe
   // The damping command of the SAFE state.
@@ -41,28 +40,28 @@ struct JumpParams {
   double lateral_slip_compensation;
 };
 
-inline constexpr JumpParams kJump{
-    0.15,    // prepare
-    0.60,    // landing
-    1.6,     // vz
-    10.0,    // az
-    0.05,    // dz
-    0.80,    // landing_early
-    0.15,    // max push yaw
-    1.5,     // max take-off yaw rate
-    0.27,    // stand height
-    2.0,     // WBC at 500 Hz
-    40.0,    // gyro
-    160.0,   // accel
-    0.1,     // quaternion norm
-    0.3,     // joint margin
-    1.0,     // tilt (57 deg)
-    1.0,     // safe kd
-    0.15,    // odometry: load share
-    0.4,     // odometry: friction ratio (mu 0.5 of Table I, with margin)
-    0.2,     // odometry: velocity gain (the estimator's)
-    0.95,    // torque margin
-    0.45,    // lateral slip compensation k (fitted at 0.15 m left and front-left)
-};
+constexpr JumpParams makeJump() {
+  JumpParams p{};
+  p.prepare_duration = 0.15;
+  p.landing_duration = 0.60;
+  p.takeoff_vz = 1.6;
+  p.takeoff_az = 10.0;
+  p.takeoff_dz = 0.05;
+  p.landing_early = 0.80;
+  p.max_push_yaw = 0.15;
+  p.max_takeoff_yaw_rate = 1.5;
+  p.stand_height = 0.27;
+  p.wbc_period_ticks = 2;  // WBC at 500 Hz
+  p.joint_limit_margin = 0.3;
+  p.max_tilt = 1.0;  // 57 deg
+  p.safe_kd = 1.0;
+  p.odometry_load_share = 0.15;
+  p.odometry_friction_ratio = 0.4;  // mu 0.5 of Table I, with margin
+  p.odometry_velocity_gain = 0.2;   // the estimator's
+  p.torque_margin = 0.95;
+  p.lateral_slip_compensation = 0.45;  // fitted at 0.15 m left and front-left
+  return p;
+}
+inline constexpr JumpParams kJump = makeJump();
 
 }  // namespace omnileap::config

@@ -28,12 +28,15 @@ struct PlannerParams {
 // longer first ramp and a shorter last one make the crouch before a high
 // take-off velocity shallower; 0.2..0.4 s keeps the push under the paper's
 // 0.5 s with room for the flight phase detection.
-inline constexpr PlannerParams kPlanner{
-    {0.40, 0.30, 0.30},
-    0.20,
-    0.40,
-    2.4,   // ~0.5 * mu * g (mu = 0.5): measured on the built-in model, see README "Deviations"
-};
+constexpr PlannerParams makePlanner() {
+  PlannerParams p{};
+  setAll(p.phase_fraction, 0.40, 0.30, 0.30);
+  p.t_min = 0.20;
+  p.t_max = 0.40;
+  p.a_xy_max = 2.4;  // ~0.5 * mu * g (mu = 0.5): measured on the built-in model, see README "Deviations"
+  return p;
+}
+inline constexpr PlannerParams kPlanner = makePlanner();
 
 static_assert(kPlanner.phase_fraction[0] > 0.0 && kPlanner.phase_fraction[1] > 0.0 &&
                   kPlanner.phase_fraction[2] > 0.0,

@@ -4,7 +4,9 @@
 // All times are in firmware ticks (1 tick = 1 ms at the 1 kHz loop).
 #pragma once
 
+#include "common/can_params.hpp"
 #include "common/config_types.hpp"
+#include "common/jump_params.hpp"
 
 namespace omnileap::config {
 
@@ -14,9 +16,7 @@ struct SafetyParams {
   int motor_reply_timeout_ticks;  // a motor without a reply for longer -> SAFE
   int imu_timeout_ticks;          // no new IMU sample for longer -> SAFE
   // IMU plausibility (a decoded sample beyond these -> SAFE at once).
-  double imu_max_quat_norm_error; // | |q| - 1 |
-  double imu_max_gyro;            // rad/s, any axis
-  double imu_max_accel;           // m/s^2, any axis (the sensor range is 16 g)
+  ImuLimitParams imu;
   // Command limits applied to every frame (joint limits come from kRobot.limits).
   double kp_max;                  // N m / rad
   double kd_max;                  // N m s / rad
@@ -26,18 +26,20 @@ struct SafetyParams {
 
 // 5 ms watchdogs: the motor's own CAN timeout is 25 ms; a jumping robot
 // falls ~1.2 mm in 5 ms from rest, so 5 ticks loses nothing and tolerates a
-// few lost frames. The IMU limits sit inside the sensor's full scale
-// (2000 deg/s = 34.9 rad/s, 16 g = 157 m/s^2): a saturated reading is a fault.
-inline constexpr SafetyParams kSafety{
-    5,       // motor reply timeout
-    5,       // IMU timeout
-    0.1,     // quaternion norm error
-    30.0,    // gyro rad/s
-    150.0,   // accel m/s^2
-    500.0,   // kp max = protocol range
-    5.0,     // kd max = protocol range
-    1.0,     // safe kd (same as the controller's SAFE damping)
-};
+// few lost frames. The IMU limits are the controller's (kImuLimits, inside
+// the sensor's full scale: a saturated reading is a fault), and so is the
+// safe damping: the two safe states send the same frame.
+constexpr SafetyParams makeSafety() {
+  SafetyParams p{};
+  p.motor_reply_timeout_ticks = 5;
+  p.imu_timeout_ticks = 5;
+  p.imu = kImuLimits;
+  p.kp_max = 500.0;  // = protocol range
+  p.kd_max = 5.0;    // = protocol range
+  p.safe_kd = kJump.safe_kd;
+  return p;
+}
+inline constexpr SafetyParams kSafety = makeSafety();
 
 struct StartupParams {
   int enter_spacing_ticks;        // at most one motor per bus enters motor mode per this many ticks
@@ -56,18 +58,21 @@ struct StartupParams {
 // 20 ms between two motors of one bus (users report kicks when two motors
 // of one bus start within a few ms); 3 motors per bus -> all in motor mode
 // after 40 ms. Stand-up over 1.5 s with the simulator's standing PD gains.
-inline constexpr StartupParams kStartup{
-    20,      // enter spacing
-    50,      // reply timeout
-    5,       // lost timeout (= the supervisor's motor watchdog)
-    200,     // hold
-    1500,    // stand-up
-    500,     // settle
-    80.0,    // kp
-    3.0,     // kd
-    0.5,     // done speed
-    0.15,    // done error
-    1e-3,    // 1 kHz
-};
+constexpr StartupParams makeStartup() {
+  StartupParams p{};
+  p.enter_spacing_ticks = 20;
+  p.reply_timeout_ticks = 50;
+  p.lost_timeout_ticks = kSafety.motor_reply_timeout_ticks;  // the supervisor's motor watchdog
+  p.hold_ticks = 200;
+  p.standup_ticks = 1500;
+  p.settle_ticks = 500;
+  p.standup_kp = 80.0;
+  p.standup_kd = 3.0;
+  p.done_max_speed = 0.5;
+  p.done_max_error = 0.15;
+  p.tick_period = 1e-3;  // 1 kHz
+  return p;
+}
+inline constexpr StartupParams kStartup = makeStartup();
 
 }  // namespace omnileap::config

@@ -52,17 +52,29 @@ struct SimParams {
 // joint gains up to kp 500 / kd 5 (hil/sim/README.md). Normal 1e5 N/m: a
 // standing foot sinks ~0.22 mm. mu 0.6 is inside the 0.5..0.8 range of
 // rubber feet on concrete/carpet, above the controllers' assumed 0.5.
-inline constexpr SimParams kSim{
-    0.5e-3,
-    4,
-    {1.0e5, 100.0, 5.0e4, 25.0, 0.6},
-    0.1,
-    0.0,
-    true,
-    80.0,
-    3.0,
-    1.5,
-    {0.0, 0.0, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0x5eedULL},
-};
+constexpr SimParams makeSim() {
+  SimParams p{};
+  p.physics_dt = 0.5e-3;
+  p.actuator_substeps = 4;
+  p.contact.normal_stiffness = 1.0e5;
+  p.contact.normal_damping = 100.0;
+  p.contact.tangential_stiffness = 5.0e4;
+  p.contact.tangential_damping = 25.0;
+  p.contact.mu = 0.6;
+  p.dry_friction_velocity = 0.1;
+  p.knee_radius = 0.0;
+  p.knee_contacts = true;
+  p.stand_kp = 80.0;
+  p.stand_kd = 3.0;
+  p.stand_settle_time = 1.5;
+  p.imu.gyro_noise_std = 0.0;
+  p.imu.accel_noise_std = 0.0;
+  p.imu.orientation_noise_std = 0.0;
+  p.imu.gyro_bias = V3{0.0, 0.0, 0.0};
+  p.imu.accel_bias = V3{0.0, 0.0, 0.0};
+  p.imu.seed = 0x5eedULL;
+  return p;
+}
+inline constexpr SimParams kSim = makeSim();
 
 }  // namespace omnileap::config

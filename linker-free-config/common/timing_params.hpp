@@ -50,23 +50,26 @@ struct TimingParams {
 // 0.5 us probe; firmware/README.md), so the budgets were not raised to
 // cover them. They sum to 700 us per tick, 300 us kept free for the model,
 // the OS and the logger's wake-ups.
-inline constexpr TimingParams kTiming{
-    1000000,  // period 1 ms
-    300000,   // margin
-    100000,   // can_rx
-    100000,   // estimate
-    100000,   // plan
-    200000,   // control
-    50000,    // safety
-    100000,   // can_tx
-    30000,    // log
-    20000,    // monitor
-    100,      // monitor at 10 Hz
-    3,        // K
-    80,       // SCHED_FIFO priority: above threaded IRQs (50), below watchdog/migration (99)
-    1,        // control on core 1
-    0,        // logging on core 0
-    256 * 1024,
-};
+constexpr TimingParams makeTiming() {
+  TimingParams p{};
+  p.period_ns = 1000000;  // 1 ms
+  p.margin_ns = 300000;
+  p.can_rx_budget_ns = 100000;
+  p.estimate_budget_ns = 100000;
+  p.plan_budget_ns = 100000;
+  p.control_budget_ns = 200000;
+  p.safety_budget_ns = 50000;
+  p.can_tx_budget_ns = 100000;
+  p.log_budget_ns = 30000;
+  p.monitor_budget_ns = 20000;
+  p.monitor_rate_div = 100;  // 10 Hz
+  p.max_consecutive_overruns = 3;
+  p.rt_priority = 80;  // SCHED_FIFO: above threaded IRQs (50), below watchdog/migration (99)
+  p.control_cpu = 1;
+  p.nonrt_cpu = 0;
+  p.stack_prefault_bytes = 256 * 1024;
+  return p;
+}
+inline constexpr TimingParams kTiming = makeTiming();
 
 }  // namespace omnileap::config

@@ -40,6 +40,16 @@ struct VmcExtraParams {
   double com_offset_body[3];
 };
 
-inline constexpr VmcExtraParams kVmcExtra{1e-3, 1e-6, 0, 0.9, 1.0, {-0.007132, 0.0, -0.009369}};
+constexpr VmcExtraParams makeVmcExtra() {
+  VmcExtraParams p{};
+  p.rotation_tolerance = 1e-3;
+  p.qp_feasibility_tolerance = 1e-6;
+  p.qp_max_iterations = 0;
+  p.horizontal_friction_fraction = 0.9;
+  p.accel_feedforward = 1.0;
+  setAll(p.com_offset_body, -0.007132, 0.0, -0.009369);
+  return p;
+}
+inline constexpr VmcExtraParams kVmcExtra = makeVmcExtra();
 
 }  // namespace omnileap::config

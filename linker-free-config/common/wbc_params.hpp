@@ -63,29 +63,32 @@ struct WbcParams {
   bool stance_ik_reference;
 };
 
-inline constexpr WbcParams kWbc{
-    {60.0, 60.0, 120.0},
-    {12.0, 12.0, 20.0},
-    {150.0, 150.0, 60.0},
-    {20.0, 20.0, 12.0},
-    {1.0, 1.0, 1.0, 1.0, 1.0, 1.0},
-    1e-7,
-    0.5,
-    5.0,
-    250.0,
-    {6.0, 6.0, 6.0},
-    {0.3, 0.3, 0.3},
-    {20.0, 20.0, 20.0},
-    {0.6, 0.6, 0.6},
-    1.0,
-    1e-4,
-    0.02,
-    0.1,
-    0,
-    500.0,
-    true,
-    1e-6,
-    true,
-};
+constexpr WbcParams makeWbc() {
+  WbcParams p{};
+  setAll(p.kp_pos, 60.0, 60.0, 120.0);
+  setAll(p.kd_pos, 12.0, 12.0, 20.0);
+  setAll(p.kp_ori, 150.0, 150.0, 60.0);
+  setAll(p.kd_ori, 20.0, 20.0, 12.0);
+  setAll(p.w_delta, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
+  p.w_force = 1e-7;
+  p.mu = 0.5;
+  p.f_min = 5.0;
+  p.f_max = 250.0;
+  setAll(p.kp_stance, 6.0, 6.0, 6.0);
+  setAll(p.kd_stance, 0.3, 0.3, 0.3);
+  setAll(p.kp_swing, 20.0, 20.0, 20.0);
+  setAll(p.kd_swing, 0.6, 0.6, 0.6);
+  p.kd_damping = 1.0;
+  p.min_leg_jacobian_det = 1e-4;
+  p.jacobian_damping = 0.02;
+  p.quat_norm_tolerance = 0.1;
+  p.qp_max_iterations = 0;
+  p.rate_hz = 500.0;
+  p.torque_limits_in_qp = true;
+  p.torque_margin = 1e-6;
+  p.stance_ik_reference = true;
+  return p;
+}
+inline constexpr WbcParams kWbc = makeWbc();
 
 }  // namespace omnileap::config
