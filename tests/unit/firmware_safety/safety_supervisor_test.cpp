@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "firmware/safety/safety_supervisor.hpp"
-#include "tests/unit/safety/frame_check.hpp"
+#include "tests/unit/firmware_io/frame_check.hpp"
 
 using namespace omnileap;
 
@@ -284,15 +284,15 @@ TEST(SafetySupervisorThresholds, ImuPlausibilityLimits) {
   sup.arm(0);
   fw::IoHealth h = healthyAt(10);
   EXPECT_EQ(sup.faults(h, false), uint32_t(fw::kFaultNone));
-  h.imu.gyro.x() = config::kSafety.imu_max_gyro * 0.99;
+  h.imu.gyro.x() = config::kSafety.imu.max_gyro * 0.99;
   EXPECT_EQ(sup.faults(h, false), uint32_t(fw::kFaultNone));
-  h.imu.gyro.x() = config::kSafety.imu_max_gyro * 1.01;
+  h.imu.gyro.x() = config::kSafety.imu.max_gyro * 1.01;
   EXPECT_EQ(sup.faults(h, false), uint32_t(fw::kFaultImuImplausible));
   h = healthyAt(10);
-  h.imu.accel.z() = -config::kSafety.imu_max_accel * 1.01;
+  h.imu.accel.z() = -config::kSafety.imu.max_accel * 1.01;
   EXPECT_EQ(sup.faults(h, false), uint32_t(fw::kFaultImuImplausible));
   h = healthyAt(10);
-  h.imu.orientation.coeffs() *= 1.0 + 2.0 * config::kSafety.imu_max_quat_norm_error;
+  h.imu.orientation.coeffs() *= 1.0 + 2.0 * config::kSafety.imu.max_quat_norm_error;
   EXPECT_EQ(sup.faults(h, false), uint32_t(fw::kFaultImuImplausible));
   h = healthyAt(10);
   h.imu.gyro.y() = std::nan("");
