@@ -31,7 +31,7 @@
 #
 # Modules and programs. A module is one folder with sources under control/,
 # drivers/, hil/, firmware/ or platform/ (one static library), or a header-only
-# helper folder (tools/common, tests/common, tests/bench/common). A program is
+# helper folder (tools/cli, tests/counting_allocator, tests/bench/harness). A program is
 # a tool (tools/<name>/), a test group (tests/unit/<group>/), a benchmark
 # (tests/bench/<name>/) or the robot binary (firmware/main/). Each module and
 # program lists the modules it uses DIRECTLY in a file named DEPS (one folder
@@ -110,7 +110,7 @@ CALLGRINDBIN := $(B)/bench/callgrind-bin
 ROBOT_DIR := $(B)/robot/$(CONFIG)/$(ROBOT_CPU)
 ROBOT_BIN := $(ROBOT_DIR)/omnileap-fw
 
-COMMON_FLAGS := $(CXXSTD) -isystem $(EIGEN_INC) -I. -Ilinker-free-config -I$(CONFIG_DIR) \
+COMMON_FLAGS := $(CXXSTD) -isystem $(EIGEN_INC) -I. -I$(CONFIG_DIR) \
   -DEIGEN_RUNTIME_NO_MALLOC -MMD -MP -pipe
 # The no-heap folders: no exceptions, no RTTI, every warning an error.
 STRICT_FLAGS := -fno-exceptions -fno-rtti -fno-threadsafe-statics \
@@ -121,7 +121,7 @@ MODE_FLAGS_release := -O3 $(HOST_MARCH) -DNDEBUG -g
 MODE_FLAGS_check := -O1 $(HOST_MARCH) -g -fno-omit-frame-pointer
 MODE_FLAGS_callgrind := -O2 $(CALLGRIND_MARCH) -DNDEBUG -g
 MODE_FLAGS_robot := -O3 $(ROBOT_MARCH) -DNDEBUG -g $(ROBOT_WORKAROUND)
-STRICT_DIRS := control/% drivers/% hil/% firmware/% platform/%
+STRICT_DIRS := interface/% control/% drivers/% hil/% firmware/% platform/%
 
 # flags_for <source> <mode>
 flags_for = $(COMMON_FLAGS) $(if $(filter $(STRICT_DIRS),$(1)),$(STRICT_FLAGS),$(LOOSE_FLAGS)) $(MODE_FLAGS_$(2))
@@ -138,12 +138,12 @@ $(DEPS_STAMP): tools/install-deps.sh
 deps: $(DEPS_STAMP)
 
 # ------------------------------------------------- modules and programs ---
-LIB_TOPS := control drivers hil firmware platform
+LIB_TOPS := interface control drivers hil firmware platform
 ROBOT_MAIN_DIR := firmware/main
 MODULE_SRCS := $(filter-out $(ROBOT_MAIN_DIR)/%,$(wildcard $(addsuffix /*/*.cpp,$(LIB_TOPS)) $(addsuffix /*.cpp,$(LIB_TOPS))))
 MODULES := $(sort $(patsubst %/,%,$(dir $(MODULE_SRCS))))
 HEADER_MODULES := $(sort $(filter-out $(MODULES),$(patsubst %/,%,$(dir $(wildcard $(addsuffix /*/*.hpp,$(LIB_TOPS)) \
-  $(addsuffix /*.hpp,$(LIB_TOPS)) tools/common/*.hpp tests/common/*.hpp tests/bench/common/*.hpp)))))
+  $(addsuffix /*.hpp,$(LIB_TOPS)) tools/cli/*.hpp tests/counting_allocator/*.hpp tests/bench/harness/*.hpp)))))
 TOOL_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tools/*/*.cpp))))
 TEST_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/unit/*/*.cpp))))
 BENCH_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/bench/*/*.cpp))))
@@ -155,7 +155,7 @@ ALL_MODULES := $(sort $(MODULES) $(HEADER_MODULES))
 # the build with the file that names them.
 $(foreach d,$(ALL_MODULES) $(PROGRAM_DIRS),$(eval DEPS_$(d) := $(strip $(file <$(d)/DEPS))))
 $(foreach d,$(ALL_MODULES) $(PROGRAM_DIRS),$(foreach m,$(DEPS_$(d)),$(if $(filter $(m),$(ALL_MODULES)),,\
-  $(error $(d)/DEPS names "$(m)", which is not a module (folders with sources under $(LIB_TOPS), or tools/common, tests/common, tests/bench/common)))))
+  $(error $(d)/DEPS names "$(m)", which is not a module (folders with sources under $(LIB_TOPS), or tools/cli, tests/counting_allocator, tests/bench/harness)))))
 # closure <dir>: every module reachable from the folder's DEPS.
 _closure = $(if $(1),$(call _closure,$(filter-out $(2) $(1),$(sort $(foreach d,$(1),$(DEPS_$(d))))),$(sort $(2) $(1))),$(2))
 closure = $(call _closure,$(DEPS_$(1)),)

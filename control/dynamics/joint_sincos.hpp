@@ -14,7 +14,7 @@
 
 #include <cmath>
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 
 namespace omnileap::dyn {
 

@@ -7,7 +7,7 @@
 // lane ABA (hil/model/articulated_body_legs.cpp).
 #pragma once
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 #include "control/dynamics/coordinate_axis_rotation.hpp"
 
 namespace omnileap::dyn {

@@ -24,7 +24,7 @@
 // laws hold exactly).
 #pragma once
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 #include "control/dynamics/leg_lanes.hpp"
 #include "control/dynamics/spatial.hpp"
 

@@ -9,7 +9,7 @@
 // so nothing ever builds a 6x6 transform in the hot loops.
 #pragma once
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 
 namespace omnileap::spatial {
 

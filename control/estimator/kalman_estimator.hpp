@@ -27,7 +27,7 @@
 // Fixed-size storage only; nothing allocates; no clock is read.
 #pragma once
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 #include "control/estimator/leg_measurements.hpp"
 #include "control/estimator/state_estimator.hpp"
 

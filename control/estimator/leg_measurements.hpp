@@ -4,7 +4,7 @@
 // Kalman estimator's measurement update and its touchdown confirmation.
 #pragma once
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 
 namespace omnileap::est {
 

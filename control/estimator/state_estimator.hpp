@@ -13,7 +13,7 @@
 // foot i is anchor_i - R p_i, blended the same way.
 #pragma once
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 
 namespace omnileap::est {
 

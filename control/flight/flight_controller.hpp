@@ -7,7 +7,7 @@
 // leg IK; the motors run the PD at their own rate with zero feed-forward.
 #pragma once
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 
 namespace omnileap::flight {
 

@@ -3,8 +3,8 @@
 // Nothing non-finite ever leaves the controller.
 #pragma once
 
-#include "control/common/command_limits.hpp"
-#include "control/common/robot_io.hpp"
+#include "interface/command_limits.hpp"
+#include "interface/robot_io.hpp"
 
 namespace omnileap::jump {
 

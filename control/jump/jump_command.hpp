@@ -16,7 +16,7 @@
 // take-off yaw rate carried through the flight.
 #pragma once
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 
 namespace omnileap::jump {
 

@@ -19,7 +19,7 @@
 // One instance is statically allocated by its owner; tick() never allocates.
 #pragma once
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 #include "control/estimator/state_estimator.hpp"
 #include "control/flight/flight_controller.hpp"
 #include "control/jump/push_odometry.hpp"

@@ -14,7 +14,7 @@
 //     direction of the correction is kept, only its size is limited.
 #pragma once
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 
 namespace omnileap::jump {
 

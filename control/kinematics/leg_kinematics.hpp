@@ -8,7 +8,7 @@
 // This is Cheetah-Software's convention, so standing is (0, -0.8, 1.6).
 #pragma once
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 
 namespace omnileap::kin {
 

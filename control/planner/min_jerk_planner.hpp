@@ -12,8 +12,8 @@
 
 #include <cstdint>
 
-#include "common/planner_params.hpp"
-#include "control/common/types.hpp"
+#include "linker-free-config/params/planner_params.hpp"
+#include "interface/types.hpp"
 
 namespace omnileap::plan {
 

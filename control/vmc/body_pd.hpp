@@ -26,7 +26,7 @@
 // in the paper.
 #pragma once
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 
 namespace omnileap::vmc {
 

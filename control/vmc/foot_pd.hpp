@@ -12,7 +12,7 @@
 // opposes it: with Table I (kcp = 0, kcd = 15) it damps foot slip.
 #pragma once
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 
 namespace omnileap::vmc {
 

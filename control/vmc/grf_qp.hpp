@@ -29,7 +29,7 @@
 // from the solver means a numerical failure, handled by the fallback.
 #pragma once
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 #include "control/qp/dense_qp.hpp"
 
 namespace omnileap::vmc {

@@ -2,7 +2,7 @@
 // R = Exp(theta) = exp([theta]x), |theta| in [0, pi].
 #pragma once
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 
 namespace omnileap::vmc {
 

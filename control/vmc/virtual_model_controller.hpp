@@ -31,7 +31,7 @@
 
 #include <cstdint>
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 #include "control/kinematics/leg_kinematics.hpp"
 #include "control/qp/dense_qp.hpp"
 #include "control/vmc/body_pd.hpp"

@@ -20,8 +20,8 @@
 
 #include <cstdint>
 
-#include "control/common/robot_io.hpp"
-#include "control/common/types.hpp"
+#include "interface/robot_io.hpp"
+#include "interface/types.hpp"
 #include "control/dynamics/robot_model.hpp"
 #include "control/qp/dense_qp.hpp"
 #include "control/wbc/foot_terms.hpp"

@@ -13,8 +13,8 @@
 
 #include <cstdint>
 
-#include "common/config_types.hpp"
-#include "control/common/robot_io.hpp"
+#include "linker-free-config/params/config_types.hpp"
+#include "interface/robot_io.hpp"
 #include "drivers/can/can_frame.hpp"
 
 namespace omnileap::actuator {

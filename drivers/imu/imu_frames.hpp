@@ -7,8 +7,8 @@
 
 #include <cstdint>
 
-#include "common/can_params.hpp"
-#include "control/common/robot_io.hpp"
+#include "linker-free-config/params/can_params.hpp"
+#include "interface/robot_io.hpp"
 #include "drivers/can/can_frame.hpp"
 
 namespace omnileap::imu {

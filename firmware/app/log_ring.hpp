@@ -7,7 +7,7 @@
 #include <atomic>
 #include <cstdint>
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 #include "drivers/can/can_frame.hpp"
 #include "drivers/can/spsc_queue.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 #include "omnileap_config.hpp"
 
 namespace omnileap::fw {

@@ -5,13 +5,13 @@
 //   qd_ref in [-qd_max, qd_max]
 //   kp     in [0, kp_max], kd in [0, kd_max]   (kSafety)
 //   tau_ff in [-tau_max, tau_max]
-// The arithmetic is the controller's (control/common/command_limits.hpp);
+// The arithmetic is the controller's (interface/command_limits.hpp);
 // only these bounds are the firmware's. Pure functions, no heap.
 #pragma once
 
-#include "common/safety_params.hpp"
-#include "control/common/command_limits.hpp"
-#include "control/common/robot_io.hpp"
+#include "linker-free-config/params/safety_params.hpp"
+#include "interface/command_limits.hpp"
+#include "interface/robot_io.hpp"
 #include "omnileap_config.hpp"
 
 namespace omnileap::fw {

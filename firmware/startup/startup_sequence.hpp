@@ -34,7 +34,7 @@
 
 #include <cstdint>
 
-#include "common/safety_params.hpp"
+#include "linker-free-config/params/safety_params.hpp"
 #include "firmware/io/io_health.hpp"
 #include "omnileap_config.hpp"
 

@@ -13,7 +13,7 @@
 // sensor measures); the joint receives 3 + 4.
 #pragma once
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 
 namespace omnileap::hil {
 

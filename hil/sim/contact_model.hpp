@@ -10,7 +10,7 @@
 // |ft| = mu fn opposing the trial direction (Coulomb).
 #pragma once
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 #include "omnileap_config.hpp"
 
 namespace omnileap::hil {

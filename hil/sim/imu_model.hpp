@@ -8,7 +8,7 @@
 
 #include <cstdint>
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 
 namespace omnileap::hil {
 

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 
 namespace omnileap::hil {
 

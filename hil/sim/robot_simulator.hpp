@@ -13,7 +13,7 @@
 // No heap, no exceptions; same inputs give bit-identical outputs.
 #pragma once
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 #include "control/dynamics/robot_model.hpp"
 #include "control/kinematics/leg_kinematics.hpp"
 #include "hil/model/articulated_body.hpp"

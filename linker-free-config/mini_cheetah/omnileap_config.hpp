@@ -2,8 +2,8 @@
 // 17/17/26 N m (Cheetah-Software rt_spi.cpp). The default (make CONFIG=mini_cheetah).
 #pragma once
 
-#include "common/mini_cheetah_base.hpp"
-#include "common/module_params.hpp"
+#include "linker-free-config/params/mini_cheetah_base.hpp"
+#include "linker-free-config/params/module_params.hpp"
 
 namespace omnileap::config {
 

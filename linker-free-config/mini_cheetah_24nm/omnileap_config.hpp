@@ -5,8 +5,8 @@
 // protocol's torque range is widened to fit.
 #pragma once
 
-#include "common/mini_cheetah_base.hpp"
-#include "common/module_params.hpp"
+#include "linker-free-config/params/mini_cheetah_base.hpp"
+#include "linker-free-config/params/module_params.hpp"
 
 namespace omnileap::config {
 namespace mini_cheetah_24nm {

@@ -10,7 +10,7 @@ FUZZ_DIR := $(B)/fuzz
 FUZZ_RUNS ?= 1000000
 FUZZ_SMOKE_SECONDS ?= 3
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
-FUZZ_CFLAGS := $(CXXSTD) -isystem $(EIGEN_INC) -I. -Ilinker-free-config -I$(CONFIG_DIR) -DEIGEN_RUNTIME_NO_MALLOC \
+FUZZ_CFLAGS := $(CXXSTD) -isystem $(EIGEN_INC) -I. -I$(CONFIG_DIR) -DEIGEN_RUNTIME_NO_MALLOC \
   -O1 -g $(FUZZ_SAN) -MMD -MP
 
 FUZZ_SRCS_candump_line := drivers/canlog/candump_line.cpp drivers/canlog/candump_reader.cpp

@@ -25,7 +25,7 @@
 #include "omnileap_config.hpp"
 #include "platform/clock.hpp"
 #include "platform/realtime.hpp"
-#include "tools/common/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 
 using namespace omnileap;
 

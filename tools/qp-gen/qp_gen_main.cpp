@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "tools/common/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 #include "tools/qp-gen/shortest_double.hpp"
 #include "tools/qp-gen/vmc_qp_draw.hpp"
 

@@ -7,7 +7,7 @@
 
 #include "drivers/can/inproc_bus.hpp"
 #include "drivers/slcan/slcan_codec.hpp"
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 
 using namespace omnileap;
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "hil/closed_loop/jump_trial.hpp"
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 
 using namespace omnileap;
 

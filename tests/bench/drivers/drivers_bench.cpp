@@ -12,7 +12,7 @@
 #include "drivers/canlog/candump_reader.hpp"
 #include "drivers/imu/imu_frames.hpp"
 #include "omnileap_config.hpp"
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 
 using namespace omnileap;
 

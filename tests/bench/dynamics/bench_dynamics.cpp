@@ -7,7 +7,7 @@
 
 #include "control/dynamics/robot_model.hpp"
 #include "hil/model/articulated_body.hpp"
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 
 using namespace omnileap;
 

@@ -16,7 +16,7 @@
 #include "control/estimator/kalman_estimator.hpp"
 #include "control/estimator/state_estimator.hpp"
 #include "control/kinematics/leg_kinematics.hpp"
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 
 using namespace omnileap;
 

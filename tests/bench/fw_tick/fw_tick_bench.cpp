@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 #include "firmware/app/firmware_app.hpp"
 #include "hil/emulator/inproc_robot.hpp"
 #include "platform/clock.hpp"

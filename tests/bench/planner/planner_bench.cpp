@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "control/planner/min_jerk_planner.hpp"
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 
 using omnileap::Vec3;
 namespace config = omnileap::config;

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "control/qp/dense_qp.hpp"
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 #include "tests/unit/qp/reference_qp.hpp"
 #include "tools/qp-solve/qp_text.hpp"
 

@@ -10,7 +10,7 @@
 #include <cmath>
 
 #include "hil/sim/robot_simulator.hpp"
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 
 using namespace omnileap;
 using namespace omnileap::hil;

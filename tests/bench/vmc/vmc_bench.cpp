@@ -31,7 +31,7 @@
 
 #include "control/planner/min_jerk_planner.hpp"
 #include "control/vmc/virtual_model_controller.hpp"
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 #include "tests/unit/vmc/vmc_test_util.hpp"
 
 using namespace omnileap;

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "control/wbc/landing_wbc.hpp"
-#include "tests/bench/common/bench_harness.hpp"
+#include "tests/bench/harness/bench_harness.hpp"
 
 using namespace omnileap;
 

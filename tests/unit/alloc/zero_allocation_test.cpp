@@ -13,7 +13,7 @@
 
 #include "hil/closed_loop/closed_loop.hpp"
 
-#include "tests/common/counting_allocator.hpp"
+#include "tests/counting_allocator/counting_allocator.hpp"
 
 using namespace omnileap;
 

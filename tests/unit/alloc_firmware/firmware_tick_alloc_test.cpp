@@ -18,7 +18,7 @@
 #include "hil/emulator/inproc_robot.hpp"
 #include "platform/clock.hpp"
 
-#include "tests/common/counting_allocator.hpp"
+#include "tests/counting_allocator/counting_allocator.hpp"
 
 using namespace omnileap;
 

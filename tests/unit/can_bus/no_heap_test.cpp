@@ -11,7 +11,7 @@
 #include "drivers/can/can_filter.hpp"
 #include "drivers/can/inproc_bus.hpp"
 
-#include "tests/common/counting_allocator.hpp"
+#include "tests/counting_allocator/counting_allocator.hpp"
 
 using namespace omnileap::can;
 

@@ -21,12 +21,12 @@ w=build/vm-can
 vm_fetch_kernel "$w"
 
 # Static test binaries for a generic x86-64 CPU (TCG has no AVX-512).
-# Without the no_heap tests: their counting malloc (tests/common/
+# Without the no_heap tests: their counting malloc (tests/counting_allocator/
 # counting_allocator.hpp) cannot link against a static libc (malloc.o
 # defines malloc too); they are about allocation, not SocketCAN, and run on
 # the host in make test.
 vm_srcs() { ls "$1"/*.cpp | grep -v '/no_heap_test\.cpp$'; }
-flags="-std=c++17 -O1 -g -march=x86-64-v2 -I. -Ilinker-free-config -Ilinker-free-config/mini_cheetah -isystem /usr/include/eigen3 -DEIGEN_RUNTIME_NO_MALLOC"
+flags="-std=c++17 -O1 -g -march=x86-64-v2 -I. -Ilinker-free-config/mini_cheetah -isystem /usr/include/eigen3 -DEIGEN_RUNTIME_NO_MALLOC"
 g++ $flags -static $(vm_srcs tests/unit/can_bus) drivers/can/*.cpp -o "$w/can_bus_test" -lgtest_main -lgtest -lpthread 2>"$w/build.log" || { cat "$w/build.log"; exit 1; }
 g++ $flags -static $(vm_srcs tests/unit/slcan) drivers/can/*.cpp drivers/slcan/*.cpp hil/emulator/slcan_adapter_emulator.cpp \
   -o "$w/slcan_test" -lgtest_main -lgtest -lpthread -lutil 2>>"$w/build.log" || { cat "$w/build.log"; exit 1; }

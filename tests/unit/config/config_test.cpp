@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <cstring>
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 
 using namespace omnileap;
 

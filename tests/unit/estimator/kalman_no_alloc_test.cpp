@@ -1,14 +1,14 @@
 // The Kalman estimator never touches the heap: 10,000 updates through stance,
 // flight and touchdown (every code path of update()) with the counting
 // allocator armed. This file is the one of the binary that defines the
-// global allocation functions (tests/common/counting_allocator.hpp).
+// global allocation functions (tests/counting_allocator/counting_allocator.hpp).
 #include <gtest/gtest.h>
 
 #include <vector>
 
 #include "control/estimator/kalman_estimator.hpp"
 #include "kalman_synthetic.hpp"
-#include "tests/common/counting_allocator.hpp"
+#include "tests/counting_allocator/counting_allocator.hpp"
 
 using namespace omnileap;
 

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 #include "control/kinematics/leg_kinematics.hpp"
 
 namespace kf_test {

@@ -16,7 +16,7 @@
 #include "hil/emulator/actuator_emulator.hpp"
 #include "tests/unit/firmware_io/fw_rig.hpp"
 
-#include "tests/common/counting_allocator.hpp"
+#include "tests/counting_allocator/counting_allocator.hpp"
 
 using namespace omnileap;
 

@@ -10,7 +10,7 @@
 #include "drivers/slcan/slcan_bus.hpp"
 #include "hil/emulator/slcan_adapter_emulator.hpp"
 
-#include "tests/common/counting_allocator.hpp"
+#include "tests/counting_allocator/counting_allocator.hpp"
 
 using namespace omnileap;
 using namespace omnileap::can;

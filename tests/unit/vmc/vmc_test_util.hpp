@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 #include "control/kinematics/leg_kinematics.hpp"
 #include "control/vmc/virtual_model_controller.hpp"
 

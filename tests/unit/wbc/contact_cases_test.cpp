@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "tests/common/counting_allocator.hpp"
+#include "tests/counting_allocator/counting_allocator.hpp"
 #include "tests/unit/wbc/wbc_test_util.hpp"
 
 namespace omnileap::wbc::test {

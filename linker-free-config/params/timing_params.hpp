@@ -10,7 +10,7 @@
 
 #include <cstdint>
 
-#include "common/config_types.hpp"
+#include "linker-free-config/params/config_types.hpp"
 
 namespace omnileap::config {
 

@@ -13,7 +13,7 @@
 
 #include <cstdint>
 
-#include "control/common/types.hpp"
+#include "interface/types.hpp"
 
 namespace omnileap {
 

@@ -2,7 +2,7 @@
 // namespace omnileap::config. Owned by that module; see module_params.hpp.
 #pragma once
 
-#include "common/config_types.hpp"
+#include "linker-free-config/params/config_types.hpp"
 
 namespace omnileap::config {
 

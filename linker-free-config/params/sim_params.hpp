@@ -4,7 +4,7 @@
 // hil/sim/README.md for why each number is what it is.
 #pragma once
 
-#include "common/config_types.hpp"
+#include "linker-free-config/params/config_types.hpp"
 
 namespace omnileap::config {
 

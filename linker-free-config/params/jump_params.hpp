@@ -3,8 +3,8 @@
 // thresholds (the IMU's are config::kImuLimits, can_params.hpp). Types and Mini Cheetah defaults, namespace omnileap::config.
 #pragma once
 
-#include "common/can_params.hpp"
-#include "common/config_types.hpp"
+#include "linker-free-config/params/can_params.hpp"
+#include "linker-free-config/params/config_types.hpp"
 
 namespace omnileap::config {
 

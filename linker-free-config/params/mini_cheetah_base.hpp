@@ -4,7 +4,7 @@
 // differs on its robot.
 #pragma once
 
-#include "common/config_types.hpp"
+#include "linker-free-config/params/config_types.hpp"
 
 namespace omnileap::config::mini_cheetah {
 

@@ -4,9 +4,9 @@
 // All times are in firmware ticks (1 tick = 1 ms at the 1 kHz loop).
 #pragma once
 
-#include "common/can_params.hpp"
-#include "common/config_types.hpp"
-#include "common/jump_params.hpp"
+#include "linker-free-config/params/can_params.hpp"
+#include "linker-free-config/params/config_types.hpp"
+#include "linker-free-config/params/jump_params.hpp"
 
 namespace omnileap::config {
 

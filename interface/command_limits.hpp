@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-#include "control/common/robot_io.hpp"
+#include "interface/robot_io.hpp"
 
 namespace omnileap {
 

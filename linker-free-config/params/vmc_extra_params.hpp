@@ -5,7 +5,7 @@
 // (Table I itself is config::kVmc): input sanity limits and QP tolerances.
 #pragma once
 
-#include "common/config_types.hpp"
+#include "linker-free-config/params/config_types.hpp"
 
 namespace omnileap::config {
 

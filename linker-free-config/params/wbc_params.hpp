@@ -4,7 +4,7 @@
 // the formulation these numbers enter.
 #pragma once
 
-#include "common/config_types.hpp"
+#include "linker-free-config/params/config_types.hpp"
 
 namespace omnileap::config {
 

@@ -2,7 +2,7 @@
 // landing posture. Types and Mini Cheetah defaults, namespace omnileap::config.
 #pragma once
 
-#include "common/config_types.hpp"
+#include "linker-free-config/params/config_types.hpp"
 
 namespace omnileap::config {
 
