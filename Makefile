@@ -41,8 +41,9 @@
 
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
-# Build on every core unless a -j was given (CI calls plain "make test").
-ifeq ($(filter -j%,$(MAKEFLAGS)),)
+# Build on every core unless a -j was given (CI calls plain "make test");
+# a sub-make shares its parent's jobs.
+ifeq ($(MAKELEVEL)$(filter -j%,$(MAKEFLAGS)),0)
 MAKEFLAGS += -j$(shell nproc)
 endif
 

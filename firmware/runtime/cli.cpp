@@ -8,24 +8,26 @@
 
 namespace omnileap::fwrt {
 
+namespace {
+// "<prog>: <formatted message><tail>" on stderr, then exit with `status`.
+[[noreturn]] void reportAndExit(const char* prog, int status, const char* tail, const char* fmt, va_list ap) {
+  std::fprintf(stderr, "%s: ", prog);
+  std::vfprintf(stderr, fmt, ap);
+  std::fprintf(stderr, "%s\n", tail);
+  std::exit(status);
+}
+}  // namespace
+
 void Cli::usageError(const char* fmt, ...) const {
-  std::fprintf(stderr, "%s: ", prog_);
   va_list ap;
   va_start(ap, fmt);
-  std::vfprintf(stderr, fmt, ap);
-  va_end(ap);
-  std::fprintf(stderr, " (try --help)\n");
-  std::exit(2);
+  reportAndExit(prog_, 2, " (try --help)", fmt, ap);
 }
 
 void Cli::fail(const char* fmt, ...) const {
-  std::fprintf(stderr, "%s: ", prog_);
   va_list ap;
   va_start(ap, fmt);
-  std::vfprintf(stderr, fmt, ap);
-  va_end(ap);
-  std::fprintf(stderr, "\n");
-  std::exit(1);
+  reportAndExit(prog_, 1, "", fmt, ap);
 }
 
 const char* Cli::value(int& i) const {

@@ -65,40 +65,33 @@ TEST(ImuLimits, OneSourceInsideTheWireRange) {
   EXPECT_EQ(config::kSafety.imu.max_quat_norm_error, kLim.max_quat_norm_error);
 }
 
-TEST(ImuLimits, GyroJustAboveTripsGuardAndSupervisorJustBelowDoesNot) {
+// For each axis and sign: a sample one step over `limit` on the wire (after
+// encode and decode) trips the controller's guard with `reason` and the
+// supervisor; one step under trips neither.
+void checkLimitOnEveryAxis(Vec3 ImuSample::*field, double limit, double step, jump::SafeReason reason) {
   fw::SafetySupervisor sup;
   sup.arm(0);
   for (int axis = 0; axis < 3; ++axis)
     for (double sign : {1.0, -1.0}) {
       ImuSample above = atRest(), below = atRest();
-      above.gyro[axis] = sign * (kLim.max_gyro + kGyroStep);
-      below.gyro[axis] = sign * (kLim.max_gyro - kGyroStep);
+      (above.*field)[axis] = sign * (limit + step);
+      (below.*field)[axis] = sign * (limit - step);
       const ImuSample a = throughCan(above), b = throughCan(below);
-      ASSERT_GT(std::abs(a.gyro[axis]), kLim.max_gyro) << axis;
-      ASSERT_LT(std::abs(b.gyro[axis]), kLim.max_gyro) << axis;
-      EXPECT_EQ(jump::checkSensors(standingWith(a)), jump::SafeReason::kGyroOutOfRange) << axis << " " << sign;
+      ASSERT_GT(std::abs((a.*field)[axis]), limit) << axis;
+      ASSERT_LT(std::abs((b.*field)[axis]), limit) << axis;
+      EXPECT_EQ(jump::checkSensors(standingWith(a)), reason) << axis << " " << sign;
       EXPECT_EQ(jump::checkSensors(standingWith(b)), jump::SafeReason::kNone) << axis << " " << sign;
       EXPECT_EQ(sup.faults(healthyWith(a), false), uint32_t(fw::kFaultImuImplausible)) << axis << " " << sign;
       EXPECT_EQ(sup.faults(healthyWith(b), false), uint32_t(fw::kFaultNone)) << axis << " " << sign;
     }
 }
 
+TEST(ImuLimits, GyroJustAboveTripsGuardAndSupervisorJustBelowDoesNot) {
+  checkLimitOnEveryAxis(&ImuSample::gyro, kLim.max_gyro, kGyroStep, jump::SafeReason::kGyroOutOfRange);
+}
+
 TEST(ImuLimits, AccelJustAboveTripsGuardAndSupervisorJustBelowDoesNot) {
-  fw::SafetySupervisor sup;
-  sup.arm(0);
-  for (int axis = 0; axis < 3; ++axis)
-    for (double sign : {1.0, -1.0}) {
-      ImuSample above = atRest(), below = atRest();
-      above.accel[axis] = sign * (kLim.max_accel + kAccelStep);
-      below.accel[axis] = sign * (kLim.max_accel - kAccelStep);
-      const ImuSample a = throughCan(above), b = throughCan(below);
-      ASSERT_GT(std::abs(a.accel[axis]), kLim.max_accel) << axis;
-      ASSERT_LT(std::abs(b.accel[axis]), kLim.max_accel) << axis;
-      EXPECT_EQ(jump::checkSensors(standingWith(a)), jump::SafeReason::kAccelOutOfRange) << axis << " " << sign;
-      EXPECT_EQ(jump::checkSensors(standingWith(b)), jump::SafeReason::kNone) << axis << " " << sign;
-      EXPECT_EQ(sup.faults(healthyWith(a), false), uint32_t(fw::kFaultImuImplausible)) << axis << " " << sign;
-      EXPECT_EQ(sup.faults(healthyWith(b), false), uint32_t(fw::kFaultNone)) << axis << " " << sign;
-    }
+  checkLimitOnEveryAxis(&ImuSample::accel, kLim.max_accel, kAccelStep, jump::SafeReason::kAccelOutOfRange);
 }
 
 }  // namespace

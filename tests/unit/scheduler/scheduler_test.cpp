@@ -59,24 +59,26 @@ TEST(Histogram, BucketEdges) {
   }
 }
 
-TEST(StageTable, CompileTimeChecks) {
+// The table arithmetic the firmware's compile-time checks rest on, at run
+// time on hand-worked tables (a wrong answer fails here as a test, and the
+// same calls in stage_table.hpp's static_asserts fail the build).
+TEST(StageTable, HyperperiodBudgetAndRateArithmetic) {
   // 1 kHz stage 100 us, 500 Hz phase 0 200 us, 500 Hz phase 1 300 us, 10 Hz 50 us.
   constexpr StageDef t[] = {{"a", &noop, 1, 0, 100, kReq}, {"b", &noop, 2, 0, 200, kReq}, {"c", &noop, 2, 1, 300, kReq},
                             {"d", &noop, 100, 0, 50, kSkip}};
-  static_assert(ratesValid(t, 1000), "valid table");
-  static_assert(hyperperiod(t) == 100, "lcm(1,2,2,100)");
-  static_assert(budgetOfTick(t, 0) == 100 + 200 + 50, "tick 0: a, b, d");
-  static_assert(budgetOfTick(t, 1) == 100 + 300, "tick 1: a, c");
-  static_assert(worstTickBudget(t) == 400, "worst is an odd tick");
+  EXPECT_TRUE(ratesValid(t, 1000)) << "valid table";
+  EXPECT_TRUE(hyperperiod(t) == 100) << "lcm(1,2,2,100)";
+  EXPECT_TRUE(budgetOfTick(t, 0) == 100 + 200 + 50) << "tick 0: a, b, d";
+  EXPECT_TRUE(budgetOfTick(t, 1) == 100 + 300) << "tick 1: a, c";
+  EXPECT_TRUE(worstTickBudget(t) == 400) << "worst is an odd tick";
   constexpr StageDef bad_phase[] = {{"x", &noop, 2, 2, 10, kReq}};
-  static_assert(!ratesValid(bad_phase, 1000), "phase must be < rate_div");
+  EXPECT_TRUE(!ratesValid(bad_phase, 1000)) << "phase must be < rate_div";
   constexpr StageDef bad_div[] = {{"x", &noop, 3, 0, 10, kReq}};
-  static_assert(!ratesValid(bad_div, 1000), "3 does not divide 1000");
+  EXPECT_TRUE(!ratesValid(bad_div, 1000)) << "3 does not divide 1000";
   constexpr StageDef lcm[] = {{"x", &noop, 4, 0, 10, kReq}, {"y", &noop, 10, 0, 10, kReq}};
-  static_assert(hyperperiod(lcm) == 20, "lcm(4,10)");
+  EXPECT_TRUE(hyperperiod(lcm) == 20) << "lcm(4,10)";
   constexpr StageDef no_fn[] = {{"x", nullptr, 1, 0, 10, kReq}};
-  static_assert(!ratesValid(no_fn, 1000), "every row needs a function");
-  SUCCEED();
+  EXPECT_TRUE(!ratesValid(no_fn, 1000)) << "every row needs a function";
 }
 
 TEST(Scheduler, RejectsBadStages) {
