@@ -10,7 +10,7 @@
 #   make CONFIG=<name>  choose a robot configuration from linker-free-config/
 #   V=1               show the full command lines
 #
-# Two kinds of CPU target, never the build machine's -march=native:
+# Two kinds of CPU target, never the build machine's own ("native"):
 #   HOST_MARCH   everything that runs on the build machine (tests, tools,
 #                benchmarks): a fixed baseline, -march=x86-64-v3 (AVX2, FMA)
 #                by default, -march=x86-64-v2 on a CPU without AVX2/FMA.
@@ -56,7 +56,7 @@ include $(CONFIG_DIR)/config.mk
 ifeq ($(strip $(ROBOT_CPU)),)
 $(error $(CONFIG_DIR)/config.mk must name the robot computer: ROBOT_CPU and ROBOT_MARCH)
 endif
-ifneq ($(filter -march=native -mtune=native,$(ROBOT_MARCH)),)
+ifneq ($(filter %=native,$(ROBOT_MARCH)),)
 $(error ROBOT_MARCH=$(ROBOT_MARCH): name the robot's CPU (e.g. -march=skylake), not the build machine's)
 endif
 
@@ -79,7 +79,7 @@ HOST_MARCH := $(MARCH)
 endif
 HOST_HAS_V3 := $(shell grep -qw avx2 /proc/cpuinfo && grep -qw fma /proc/cpuinfo && grep -qw bmi2 /proc/cpuinfo && echo yes)
 HOST_MARCH ?= $(if $(HOST_HAS_V3),-march=x86-64-v3,-march=x86-64-v2)
-ifneq ($(filter -march=native -mtune=native,$(HOST_MARCH)),)
+ifneq ($(filter %=native,$(HOST_MARCH)),)
 $(error HOST_MARCH=$(HOST_MARCH): host builds use a fixed baseline so that results do not depend on the build machine)
 endif
 # valgrind 3.19 decodes up to AVX2, and the instruction counts compare across
