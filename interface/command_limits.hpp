@@ -35,16 +35,14 @@ inline bool isFinite(const JointCommand& c) {
          std::isfinite(c.tau_ff);
 }
 
+// x brought into [r.lo, r.hi] (x finite, lo <= hi); `clamped` set when it
+// moved. Written as selects so that it compiles to min/max, not branches:
+// it runs for 60 fields twice per tick.
 inline double clampInto(double x, FieldRange r, bool& clamped) {
-  if (x < r.lo) {
-    clamped = true;
-    return r.lo;
-  }
-  if (x > r.hi) {
-    clamped = true;
-    return r.hi;
-  }
-  return x;
+  const double lo = x < r.lo ? r.lo : x;
+  const double y = lo > r.hi ? r.hi : lo;
+  clamped |= (y != x);
+  return y;
 }
 
 // kp = 0, qd_ref = 0, tau_ff = 0, kd = safe_kd: the joint sags softly.
@@ -74,22 +72,24 @@ inline bool withinBounds(int joint, const JointCommand& c, const CommandBounds& 
 // with a non-finite field becomes dampedJoint(j, b, safe_kd).
 inline CommandLimitReport limitCommand(ActuatorCommand& cmd, const CommandBounds& b, double safe_kd) {
   CommandLimitReport rep;
-  for (int j = 0; j < kNumJoints; ++j) {
-    JointCommand& c = cmd.joint[j];
-    if (!isFinite(c)) {
-      c = dampedJoint(j, b, safe_kd);
-      ++rep.non_finite;
-      continue;
+  for (int leg = 0; leg < kNumLegs; ++leg)
+    for (int k = 0; k < kJointsPerLeg; ++k) {
+      const int j = leg * kJointsPerLeg + k;
+      JointCommand& c = cmd.joint[j];
+      if (!isFinite(c)) {
+        c = dampedJoint(j, b, safe_kd);
+        ++rep.non_finite;
+        continue;
+      }
+      const JointCommandBounds& r = b.joint[k];
+      bool cl = false;
+      c.q_ref = clampInto(c.q_ref, r.q_ref, cl);
+      c.qd_ref = clampInto(c.qd_ref, r.qd_ref, cl);
+      c.kp = clampInto(c.kp, r.kp, cl);
+      c.kd = clampInto(c.kd, r.kd, cl);
+      c.tau_ff = clampInto(c.tau_ff, r.tau_ff, cl);
+      rep.clamped += cl ? 1 : 0;
     }
-    const JointCommandBounds& r = b.joint[j % kJointsPerLeg];
-    bool cl = false;
-    c.q_ref = clampInto(c.q_ref, r.q_ref, cl);
-    c.qd_ref = clampInto(c.qd_ref, r.qd_ref, cl);
-    c.kp = clampInto(c.kp, r.kp, cl);
-    c.kd = clampInto(c.kd, r.kd, cl);
-    c.tau_ff = clampInto(c.tau_ff, r.tau_ff, cl);
-    if (cl) ++rep.clamped;
-  }
   return rep;
 }
 
