@@ -31,7 +31,7 @@
 #
 # Modules and programs. A module is one folder with sources under control/,
 # drivers/, hil/, firmware/ or platform/ (one static library), or a header-only
-# helper folder (tools/cli, tests/counting_allocator, tests/bench/harness). A program is
+# helper folder (tests/counting_allocator, tests/bench/harness). A program is
 # a tool (tools/<name>/), a test group (tests/unit/<group>/), a benchmark
 # (tests/bench/<name>/) or the robot binary (firmware/main/). Each module and
 # program lists the modules it uses DIRECTLY in a file named DEPS (one folder
@@ -144,7 +144,7 @@ ROBOT_MAIN_DIR := firmware/main
 MODULE_SRCS := $(filter-out $(ROBOT_MAIN_DIR)/%,$(wildcard $(addsuffix /*/*.cpp,$(LIB_TOPS)) $(addsuffix /*.cpp,$(LIB_TOPS))))
 MODULES := $(sort $(patsubst %/,%,$(dir $(MODULE_SRCS))))
 HEADER_MODULES := $(sort $(filter-out $(MODULES),$(patsubst %/,%,$(dir $(wildcard $(addsuffix /*/*.hpp,$(LIB_TOPS)) \
-  $(addsuffix /*.hpp,$(LIB_TOPS)) tools/cli/*.hpp tests/counting_allocator/*.hpp tests/bench/harness/*.hpp)))))
+  $(addsuffix /*.hpp,$(LIB_TOPS)) tests/counting_allocator/*.hpp tests/bench/harness/*.hpp)))))
 TOOL_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tools/*/*.cpp))))
 TEST_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/unit/*/*.cpp))))
 BENCH_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard tests/bench/*/*.cpp))))
@@ -156,7 +156,7 @@ ALL_MODULES := $(sort $(MODULES) $(HEADER_MODULES))
 # the build with the file that names them.
 $(foreach d,$(ALL_MODULES) $(PROGRAM_DIRS),$(eval DEPS_$(d) := $(strip $(file <$(d)/DEPS))))
 $(foreach d,$(ALL_MODULES) $(PROGRAM_DIRS),$(foreach m,$(DEPS_$(d)),$(if $(filter $(m),$(ALL_MODULES)),,\
-  $(error $(d)/DEPS names "$(m)", which is not a module (folders with sources under $(LIB_TOPS), or tools/cli, tests/counting_allocator, tests/bench/harness)))))
+  $(error $(d)/DEPS names "$(m)", which is not a module (folders with sources under $(LIB_TOPS), or tests/counting_allocator, tests/bench/harness)))))
 # closure <dir>: every module reachable from the folder's DEPS.
 _closure = $(if $(1),$(call _closure,$(filter-out $(2) $(1),$(sort $(foreach d,$(1),$(DEPS_$(d))))),$(sort $(2) $(1))),$(2))
 closure = $(call _closure,$(DEPS_$(1)),)

@@ -2,7 +2,7 @@
 """Each module's direct dependencies, read from its #include lines.
 
 A *module* is a directory under control/, drivers/, hil/, firmware/ or
-platform/ with sources, or a header-only helper folder (tools/cli, ...).
+platform/ with sources, or a header-only helper folder (tests/counting_allocator, ...).
 A *program* is a tool (tools/<name>/), a test group (tests/unit/<group>/), a
 benchmark (tests/bench/<name>/) or the robot binary (firmware/main/).
 Every module and program declares the modules it uses directly in a file
@@ -23,7 +23,7 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LIB_TOPS = ("interface", "control", "drivers", "hil", "firmware", "platform")
-HELPER_DIRS = ("tools/cli", "tests/counting_allocator", "tests/bench/harness")
+HELPER_DIRS = ("tests/counting_allocator", "tests/bench/harness")
 PROGRAM_PARENTS = ("tools", "tests/unit", "tests/bench")
 ROBOT_MAIN = "firmware/main"
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)

@@ -25,7 +25,7 @@
 #include "omnileap_config.hpp"
 #include "platform/clock.hpp"
 #include "platform/realtime.hpp"
-#include "tools/cli/cli_args.hpp"
+#include "firmware/runtime/cli.hpp"
 
 using namespace omnileap;
 
@@ -92,9 +92,11 @@ void waitForFrames(const std::vector<std::unique_ptr<can::SocketCanBus>>& socket
 
 }  // namespace
 
+static_assert(fwrt::NameList::kMax >= hil::kEmuBuses, "--can names one interface per emulated bus");
+
 int main(int argc, char** argv) {
-  const cli::Args args("omnileap-robot-emu", argc, argv);
-  std::vector<std::string> ifs;
+  const fwrt::Cli args("omnileap-robot-emu", argc, argv);
+  fwrt::NameList ifs;
   bool slcan = false, quiet = false, lockstep = false;
   long long max_ticks = 0;
   for (int i = 1; i < argc; ++i) {
@@ -103,24 +105,25 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return 0;
     } else if (a == "--can") {
-      ifs = cli::splitList(args.value(i));
+      fwrt::splitList(args.value(i), ifs);
     } else if (a == "--slcan-pty") {
       slcan = true;
     } else if (a == "--lockstep") {
       lockstep = true;
     } else if (a == "--ticks") {
-      max_ticks = args.count(a, args.value(i), 1, 1000000000LL);
+      max_ticks = args.count(argv[i], args.value(i), 1, 1000000000LL);
     } else if (a == "--quiet") {
       quiet = true;
     } else {
-      args.usageError("unknown option '" + a + "'");
+      args.usageError("unknown option '%s'", a.c_str());
     }
   }
   if (slcan == !ifs.empty()) args.usageError("choose one of --can IF0,...,IF4 or --slcan-pty");
-  if (!ifs.empty() && ifs.size() != size_t(hil::kEmuBuses))
-    args.usageError("--can needs " + std::to_string(hil::kEmuBuses) + " interfaces (4 motor buses + the IMU bus)");
-  for (const auto& n : ifs)
-    if (n.empty()) args.usageError("empty name in the interface list");
+  if (!ifs.empty() && ifs.size != hil::kEmuBuses)
+    args.usageError("--can needs %d interfaces (4 motor buses + the IMU bus)", hil::kEmuBuses);
+  for (int b = 0; b < ifs.size; ++b)
+    if (!ifs.names[b][0]) args.usageError("empty name in the interface list");
+  if (ifs.too_long) args.usageError("an interface name is longer than %zu characters", fwrt::NameList::kNameCap - 1);
 
   can::CanBus* buses[hil::kEmuBuses] = {};
   std::vector<std::unique_ptr<can::SocketCanBus>> sockets;
@@ -128,9 +131,9 @@ int main(int argc, char** argv) {
   std::vector<std::unique_ptr<SlcanModelSide>> sides;
   if (!ifs.empty()) {
     for (int b = 0; b < hil::kEmuBuses; ++b) {
-      auto s = std::make_unique<can::SocketCanBus>(ifs[size_t(b)].c_str(), can::FilterList::all());
+      auto s = std::make_unique<can::SocketCanBus>(ifs.names[b], can::FilterList::all());
       if (s->open() != can::Status::kOk) {
-        std::fprintf(stderr, "omnileap-robot-emu: cannot open %s (bus %d): %s\n", ifs[size_t(b)].c_str(), b,
+        std::fprintf(stderr, "omnileap-robot-emu: cannot open %s (bus %d): %s\n", ifs.names[b], b,
                      s->lastError());
         return 1;
       }

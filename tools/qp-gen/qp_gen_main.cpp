@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "tools/cli/cli_args.hpp"
+#include "firmware/runtime/cli.hpp"
 #include "tools/qp-gen/shortest_double.hpp"
 #include "tools/qp-gen/vmc_qp_draw.hpp"
 
@@ -62,17 +62,17 @@ void writeMeta(std::FILE* f, long idx, const VmcParams& v, double c) {
   std::fputc('\n', f);
 }
 
-std::FILE* openOut(const omnileap::cli::Args& args, const std::string& path) {
+std::FILE* openOut(const omnileap::fwrt::Cli& args, const std::string& path) {
   if (path == "-") return stdout;
   std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) args.fail("cannot write " + path + ": " + std::strerror(errno));
+  if (!f) args.fail("cannot write %s: %s", path.c_str(), std::strerror(errno));
   return f;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  omnileap::cli::Args args("qp-gen", argc, argv);
+  const omnileap::fwrt::Cli args("qp-gen", argc, argv);
   long count = 10000;
   unsigned long long seed = 20240601;
   bool traj = false;
@@ -80,15 +80,15 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") { std::fputs(kUsage, stdout); return 0; }
-    if (a == "--count") count = long(args.count(a, args.value(i), 0, 100000000));
-    else if (a == "--seed") seed = (unsigned long long)args.count(a, args.value(i), 0, 0x7fffffffffffffffLL);
+    if (a == "--count") count = long(args.count(argv[i], args.value(i), 0, 100000000));
+    else if (a == "--seed") seed = (unsigned long long)args.count(argv[i], args.value(i), 0, 0x7fffffffffffffffLL);
     else if (a == "--out") out_path = args.value(i);
     else if (a == "--meta") meta_path = args.value(i);
     else if (a == "--mode") {
       const std::string m = args.value(i);
-      if (m != "iid" && m != "traj") args.usageError("--mode is iid or traj, not '" + m + "'");
+      if (m != "iid" && m != "traj") args.usageError("--mode is iid or traj, not '%s'", m.c_str());
       traj = m == "traj";
-    } else args.usageError("unknown argument " + a);
+    } else args.usageError("unknown argument %s", a.c_str());
   }
   std::FILE* out = openOut(args, out_path);
   std::FILE* meta = meta_path.empty() ? nullptr : openOut(args, meta_path);
