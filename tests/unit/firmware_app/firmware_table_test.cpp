@@ -37,6 +37,19 @@ struct SafeLog {
   }
 };
 
+// Runs `ticks` ticks on the fake clock, each starting at its ideal time, and
+// checks that the safe state was called for the first time after tick
+// `first_safe` (and only once). Returns the next ideal start.
+int64_t runTicksExpectingSafeAfter(Scheduler& s, FakeClock& c, const SafeLog& log, int ticks, int first_safe) {
+  int64_t ideal = 0;
+  for (int t = 0; t < ticks; ++t) {
+    c.set(ideal);
+    ideal = s.runTick(ideal);
+    EXPECT_EQ(log.calls, t < first_safe ? 0 : 1) << "after tick " << t;
+  }
+  return ideal;
+}
+
 TEST(FirmwareTable, EstimateOverrunningThreeTicksInARowForcesSafeOnce) {
   FakeClock c;
   SafeLog log;
@@ -56,12 +69,7 @@ TEST(FirmwareTable, EstimateOverrunningThreeTicksInARowForcesSafeOnce) {
   }
   // estimate: 150 us (> its 100 us budget) on ticks 1, 2, 3; 1 us otherwise.
   st[kStageEstimate].costs = {1000, 150000, 150000, 150000, 1000, 1000};
-  int64_t ideal = 0;
-  for (int t = 0; t < 6; ++t) {
-    c.set(ideal);
-    ideal = s.runTick(ideal);
-    EXPECT_EQ(log.calls, t < 3 ? 0 : 1) << "after tick " << t;
-  }
+  runTicksExpectingSafeAfter(s, c, log, 6, 3);
   EXPECT_EQ(log.stage, int(kStageEstimate));
   EXPECT_EQ(s.stageWork(kStageEstimate).overruns, 3u);
   // Required rows ran on all 6 ticks; log was skipped on the 3 overrun ticks.
@@ -114,12 +122,7 @@ TEST(FirmwareTable, ScaledTableKeepsTheOverrunPolicy) {
     ASSERT_TRUE(s.addStage(t[i], &st[i])) << t[i].name;
   }
   st[kStageEstimate].costs = {150000, 150000, 150000, 450000, 450000, 450000};
-  int64_t ideal = 0;
-  for (int k = 0; k < 6; ++k) {
-    c.set(ideal);
-    ideal = s.runTick(ideal);
-    EXPECT_EQ(log.calls, k < 5 ? 0 : 1) << "after tick " << k;
-  }
+  const int64_t ideal = runTicksExpectingSafeAfter(s, c, log, 6, 5);
   EXPECT_EQ(s.stageWork(kStageEstimate).overruns, 3u);
   EXPECT_EQ(ideal, 6 * 4000000);
   TickStats ts;
