@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace omnileap::jump {
 
@@ -72,6 +73,39 @@ TakeoffTarget mapJumpCommand(const JumpCommand& cmd) {
   t.takeoff_yaw_rate = (1.0 - ay) * yaw / t.flight_time;
   t.valid = true;
   return t;
+}
+
+bool validateJumpCommand(const JumpCommand& cmd, char* why, size_t cap) {
+  constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+  constexpr double kFullTurn = 2.0 * 3.14159265358979323846;
+  const double deg = cmd.direction_rad * kRadToDeg, yaw_deg = cmd.yaw_rad * kRadToDeg;
+  if (!std::isfinite(cmd.direction_rad) || !std::isfinite(cmd.distance_m) || !std::isfinite(cmd.yaw_rad)) {
+    std::snprintf(why, cap, "not a finite number (direction %g deg, distance %g m, yaw %g deg)", deg, cmd.distance_m,
+                  yaw_deg);
+    return false;
+  }
+  if (std::abs(cmd.direction_rad) > kFullTurn + 1e-12) {
+    std::snprintf(why, cap, "direction %.4g deg is outside -360..360 deg", deg);
+    return false;
+  }
+  if (cmd.distance_m < 0.0) {
+    std::snprintf(why, cap, "distance %.4g m must be >= 0", cmd.distance_m);
+    return false;
+  }
+  // The take-off v_z and the yaw limit of mapJumpCommand: what is accepted here is never clamped there.
+  const double vz = std::clamp(config::kJump.takeoff_vz, config::kTakeoff.v_min.z, config::kTakeoff.v_max.z);
+  const double reach = reachAlong(cmd.direction_rad, vz);
+  if (cmd.distance_m > reach + 1e-12) {
+    std::snprintf(why, cap, "%.4g m at %.1f deg is beyond Table I's reach in that direction (%.3f m)", cmd.distance_m,
+                  deg, reach);
+    return false;
+  }
+  const double max_yaw = config::kJump.max_push_yaw + config::kJump.max_takeoff_yaw_rate * flightTime(vz);
+  if (std::abs(cmd.yaw_rad) > max_yaw + 1e-12) {
+    std::snprintf(why, cap, "yaw %.4g deg is beyond the reachable +-%.1f deg", yaw_deg, max_yaw * kRadToDeg);
+    return false;
+  }
+  return true;
 }
 
 }  // namespace omnileap::jump

@@ -16,6 +16,8 @@
 // take-off yaw rate carried through the flight.
 #pragma once
 
+#include <cstddef>
+
 #include "interface/types.hpp"
 
 namespace omnileap::jump {
@@ -44,5 +46,15 @@ struct TakeoffTarget {
 double reachAlong(double direction_rad, double takeoff_vz);
 
 TakeoffTarget mapJumpCommand(const JumpCommand& cmd);
+
+// The one check of a jump command where it enters from a person (the
+// omnileap-sim options, omnileap-fw's --program): every number finite, the
+// direction within +-360 deg, 0 <= distance <= the reach in that direction
+// (reachAlong at the configured take-off v_z), |yaw| <= the reachable yaw.
+// mapJumpCommand clamps what is beyond the reach (the controller must never
+// act on a bad value); a typed command is refused instead, with the reason
+// (degrees and metres, the value and the limit) written into why.
+inline constexpr size_t kJumpCheckCap = 160;
+bool validateJumpCommand(const JumpCommand& cmd, char* why, size_t cap);
 
 }  // namespace omnileap::jump

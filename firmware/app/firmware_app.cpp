@@ -55,6 +55,7 @@ void FirmwareApp::restart() {
   mode_ = AppMode::kStartup;
   startup_.start();
   stand_since_ = -1.0;
+  jump_clean_ = false;
   ++restarts_;
 }
 
@@ -99,6 +100,10 @@ void FirmwareApp::startupRx() {
 void FirmwareApp::runProgram(double t) {
   const JumpProgram& p = cfg_.program;
   if (p.size == 0 || next_ >= p.size) return;
+  if (sup_.safe()) {  // paused: the dwell starts again once (if ever) the safe state is left
+    stand_since_ = -1.0;
+    return;
+  }
   if (ctrl_.status().phase != jump::Phase::kStand) {
     stand_since_ = -1.0;
     return;
@@ -107,6 +112,7 @@ void FirmwareApp::runProgram(double t) {
   if (t - stand_since_ < p.dwell_s) return;
   if (ctrl_.command(p.cmd[next_])) {
     ++issued_;
+    jump_clean_ = true;
     ++next_;
     if (next_ >= p.size && p.repeat) next_ = 0;
   }
@@ -135,6 +141,23 @@ void AppStages::plan(void* self) {
   }
   a->runProgram(a->t_);
   a->ctrl_.planStage(a->io_.sensors());
+  a->countLanding();
+}
+
+void FirmwareApp::countLanding() {
+  const jump::Phase ph = ctrl_.status().phase;
+  if (sup_.safe()) jump_clean_ = false;
+  if (prev_phase_ == jump::Phase::kLanding && ph == jump::Phase::kStand && jump_clean_) {
+    const est::EstimatedState& e = ctrl_.estimate();
+    bool feet = true;
+    for (bool c : e.contact) feet = feet && c;
+    // R(2,2) = cos(tilt): the body z axis against the world's.
+    const double cos_max = 0.8660254037844387;  // cos(kLandedMaxTiltDeg)
+    static_assert(kLandedMaxTiltDeg == 30.0, "cos_max is cos(30 deg)");
+    if (estimate_ok_ && feet && e.R(2, 2) >= cos_max) ++landed_;
+    jump_clean_ = false;
+  }
+  prev_phase_ = ph;
 }
 
 void AppStages::control(void* self) {
@@ -203,7 +226,7 @@ void FirmwareApp::fillStatus(AppStatus& s) const {
   s.safe = sup_.safe() ? 1 : 0;
   s.safe_causes = int64_t(sup_.safeCauses());
   s.jumps_started = ctrl_.status().jumps_started;
-  s.jumps_landed = ctrl_.status().jumps_landed;
+  s.jumps_landed = landed_;
   s.overrun_safe = overrun_safe_;
   int missing = 0;
   for (int j = 0; j < kNumJoints; ++j) missing += io_.lastReplyTick(j) < 0 ? 1 : 0;

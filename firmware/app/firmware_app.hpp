@@ -59,7 +59,7 @@ struct AppStatus {
   int64_t safe = 0;
   int64_t safe_causes = 0;      // FaultBits
   int64_t jumps_started = 0;
-  int64_t jumps_landed = 0;
+  int64_t jumps_landed = 0;     // FirmwareApp::jumpsLanded: jumps that really landed
   int64_t overrun_safe = 0;     // times the scheduler's K-overrun policy forced SAFE
   int64_t missing_motors = 0;   // motors that never replied (start-up)
 };
@@ -88,8 +88,18 @@ class FirmwareApp {
   // --timing run after a fall); a real robot is restarted by power-cycling.
   void restart();
   int restarts() const { return restarts_; }
-  // Jumps the program has issued.
+  // Jumps the program has issued. The program pauses while the supervisor
+  // holds the safe state: no jump is issued to a robot lying damped.
   int jumpsIssued() const { return issued_; }
+  // Jumps that really landed: the controller went from LANDING back to
+  // STAND with, on that tick, a good estimate (estimateStage ok), all four
+  // feet in contact by the estimator and the body upright (estimated tilt
+  // under kLandedMaxTiltDeg), and the supervisor never in the safe state
+  // from the issue of the jump to then. The controller's own count
+  // (ControllerStatus::jumps_landed) follows its time-scheduled phases only,
+  // and so counts a jump whose robot fell damped in flight.
+  int jumpsLanded() const { return landed_; }
+  static constexpr double kLandedMaxTiltDeg = 30.0;
   // Ticks (in kRun) on which the plan stage did nothing because estimate
   // reported the controller SAFE; control still ran (damping command).
   int64_t plansSkipped() const { return plans_skipped_; }
@@ -116,6 +126,7 @@ class FirmwareApp {
 
   void startupRx();
   void runProgram(double t);
+  void countLanding();
   void fillStatus(AppStatus& s) const;
 
   AppConfig cfg_;
@@ -141,6 +152,9 @@ class FirmwareApp {
   const StartupOutput* startup_out_ = nullptr;  // this tick's start-up output
   int next_ = 0;               // next program entry
   int issued_ = 0;
+  int landed_ = 0;
+  bool jump_clean_ = false;     // the jump in progress has seen no safe state so far
+  jump::Phase prev_phase_ = jump::Phase::kStand;
   int restarts_ = 0;
   double stand_since_ = -1.0;
 };

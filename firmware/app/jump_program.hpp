@@ -21,7 +21,10 @@ struct JumpProgram {
 };
 
 // Parses text into out; on failure returns false and writes a one-line
-// reason (naming the offending item) into err.
+// reason (naming the offending item) into err. Every jump passes
+// jump::validateJumpCommand (finite, within the reach: the same rule as
+// omnileap-sim's); an empty text, an empty item or a field that is not a
+// whole finite number is refused. err_cap >= 256 keeps every reason whole.
 bool parseJumpProgram(const char* text, JumpProgram& out, char* err, size_t err_cap);
 
 }  // namespace omnileap::fw

@@ -17,6 +17,7 @@
 #include "firmware/runtime/logger.hpp"
 #include "firmware/runtime/run_summary.hpp"
 #include "platform/clock.hpp"
+#include "platform/output_file.hpp"
 
 using namespace omnileap;
 
@@ -61,5 +62,5 @@ int main(int argc, char** argv) {
   const int rc = fwrt::reportOutcome(cli.prog(), app, true);
   if (ro.logging()) fwrt::printLogCounts(logger, rings);
   fwrt::printRunSummary(cli.prog(), app, run.ran, wall_s, ro.tick_us > 0, ro.no_overrun_safe);
-  return rc;
+  return platform::finishStdout(cli.prog(), rc);
 }

@@ -1,6 +1,7 @@
 #include "firmware/runtime/cli.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
@@ -36,19 +37,22 @@ const char* Cli::value(int& i) const {
 }
 
 long long Cli::count(const char* opt, const char* v, long long lo, long long hi) const {
-  char* end = nullptr;
-  errno = 0;
-  const long long n = std::strtoll(v, &end, 10);
-  if (!*v || *end || errno || n < lo || n > hi)
-    usageError("%s takes a whole number from %lld to %lld, not '%s'", opt, lo, hi, v);
+  long long n = 0;
+  const NumError e = parseWhole(v, lo, hi, n);
+  if (e != NumError::kOk) {
+    char m[kNumMessageCap];
+    usageError("%s", wholeMessage(m, sizeof m, opt, v, lo, hi, e));
+  }
   return n;
 }
 
 double Cli::real(const char* opt, const char* v, double lo, double hi) const {
-  char* end = nullptr;
-  const double x = std::strtod(v, &end);
-  // %f: the same text as std::to_string(double) gave in the tools' messages.
-  if (!*v || *end || !(x >= lo && x <= hi)) usageError("%s takes a number from %f to %f, not '%s'", opt, lo, hi, v);
+  double x = 0.0;
+  const NumError e = parseReal(v, lo, hi, x);
+  if (e != NumError::kOk) {
+    char m[kNumMessageCap];
+    usageError("%s", realMessage(m, sizeof m, opt, v, lo, hi, e));
+  }
   return x;
 }
 

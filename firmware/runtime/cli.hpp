@@ -1,16 +1,26 @@
-// Command-line helpers of the firmware binaries (omnileap-fw and the host
-// tool omnileap-fw-sim): usage errors with the program's name and exit
-// status 2, runtime failures with exit status 1, whole numbers and reals
-// checked against a range, and comma-separated name lists copied into fixed
-// storage. printf-style and heap-free: firmware/ is built without exceptions
+// Command-line helpers of every binary (omnileap-fw, omnileap-fw-sim and
+// the host tools): usage errors with the program's name and exit status 2,
+// runtime failures with exit status 1, the one strict number parser (whole
+// numbers and finite reals checked against a range, the whole string
+// consumed), and comma-separated name lists copied into fixed storage. printf-style and heap-free: firmware/ is built without exceptions
 // and its libraries may not reference an allocator (tests/scripts/no_heap_symbols.sh).
 #pragma once
 
 #include <cstddef>
 
 #include "firmware/io/io_health.hpp"
+#include "platform/parse_number.hpp"
 
 namespace omnileap::fwrt {
+
+// The number parser of platform/parse_number.hpp, under the names the
+// binaries use.
+using platform::NumError;
+using platform::parseReal;
+using platform::parseWhole;
+using platform::realMessage;
+using platform::wholeMessage;
+using platform::kNumMessageCap;
 
 class Cli {
  public:
@@ -23,9 +33,10 @@ class Cli {
 
   // The value after option argv[i] (advances i), or a usage error naming it.
   const char* value(int& i) const;
-  // A whole number in [lo, hi], or a usage error naming the option and the range.
+  // A whole number in [lo, hi] (parseWhole), or a usage error naming the
+  // option, the value and the range.
   long long count(const char* opt, const char* v, long long lo, long long hi) const;
-  // A finite number in [lo, hi], or a usage error.
+  // A finite number in [lo, hi] (parseReal), or a usage error.
   double real(const char* opt, const char* v, double lo, double hi) const;
 
   const char* prog() const { return prog_; }

@@ -54,7 +54,7 @@ bool parseRunOption(const Cli& cli, int& i, RunOptions& o) {
   const char* a = cli.arg(i);
   auto is = [&](const char* name) { return std::strcmp(a, name) == 0; };
   if (is("--program")) {
-    o.program_text = nonEmpty(cli.value(i));
+    o.program_text = cli.value(i);  // "" is refused by loadProgram: an empty program is a mistake
   } else if (is("--repeat")) {
     o.repeat = true;
   } else if (is("--dwell")) {
@@ -92,7 +92,7 @@ void checkRunOptions(const Cli& cli, const RunOptions& o, bool fast) {
 void loadProgram(const Cli& cli, const RunOptions& o, fw::JumpProgram& program) {
   program = fw::JumpProgram{};
   if (o.program_text) {
-    char err[200];
+    char err[320];
     if (!fw::parseJumpProgram(o.program_text, program, err, sizeof err)) cli.usageError("--program: %s", err);
   }
   program.repeat = o.repeat;

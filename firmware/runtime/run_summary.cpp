@@ -31,10 +31,11 @@ void printRunSummary(const char* prog, const fw::FirmwareApp& app, uint64_t ran,
   const jump::ControllerStatus& st = app.controller().status();
   fw::TickStats ts;
   app.scheduler().readTick(ts);
+  // landed: FirmwareApp::jumpsLanded (estimator and phase, no safe state), not the controller's schedule.
   std::printf("%s: %llu ticks, mode %s, phase %s, jumps issued %d, started %d, landed %d; safe state %s; "
               "wall %.1f s, tick %lld us%s, missed ticks %llu, tick max %.0f us, reply gaps %lld\n",
               prog, (unsigned long long)ran, fw::appModeName(app.mode()), jump::toString(st.phase),
-              app.jumpsIssued(), st.jumps_started, st.jumps_landed, app.supervisor().safe() ? "ENTERED" : "never",
+              app.jumpsIssued(), st.jumps_started, app.jumpsLanded(), app.supervisor().safe() ? "ENTERED" : "never",
               wall_s, (long long)(app.scheduler().periodNs() / 1000), slowed ? " (slowed, --tick-us)" : "",
               (unsigned long long)ts.missed, double(ts.max_ns) * 1e-3, (long long)app.replyGapTicks());
   if (overrun_policy_off) {

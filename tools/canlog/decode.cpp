@@ -10,6 +10,7 @@
 #include "drivers/actuator/actuator_bus_map.hpp"
 #include "drivers/imu/imu_frames.hpp"
 #include "omnileap_config.hpp"
+#include "platform/parse_number.hpp"
 #include "tools/canlog/subcommands.hpp"
 
 namespace canlog_tool {
@@ -130,10 +131,9 @@ int runDecode(const CommonArgs& a) {
   }
   for (const std::string& s : a.buses) {
     const size_t eq = s.find('=');
-    char* end = nullptr;
-    const long n = eq == std::string::npos ? -1 : std::strtol(s.c_str() + eq + 1, &end, 10);
-    if (eq == std::string::npos || eq == 0 || end == s.c_str() + eq + 1 || *end != '\0' || n < 0 ||
-        n >= config::kNumCanBuses) {
+    long long n = -1;
+    if (eq == std::string::npos || eq == 0 ||
+        platform::parseWhole(s.c_str() + eq + 1, 0, config::kNumCanBuses - 1, n) != platform::NumError::kOk) {
       std::fprintf(stderr, "canlog decode: --bus %s: expected IF=N with N in 0..%d\n", s.c_str(),
                    config::kNumCanBuses - 1);
       return 2;

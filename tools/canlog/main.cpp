@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/output_file.hpp"
 #include "tools/canlog/subcommands.hpp"
 
 namespace {
@@ -36,12 +37,15 @@ void usage(FILE* out) {
                "                    FILE:LINE:COL: error: ... on stderr and go on)\n"
                "  -h, --help        this text\n"
                "\n"
-               "exit status: 0 ok, 1 malformed lines were found, 2 usage or I/O error\n");
+               "A file with a non-text byte (a binary file) is refused at that line; a file\n"
+               "with no frame line is an error; timestamps that go back are warned about.\n"
+               "\n"
+               "exit status: 0 ok, 1 malformed input (malformed lines, a non-text byte, no\n"
+               "frame line), 2 usage or I/O error (a file that cannot be read, standard\n"
+               "output that cannot be written)\n");
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   if (argc < 2) {
     usage(stderr);
     return 2;
@@ -93,3 +97,9 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "canlog: unknown command '%s' (try --help)\n", cmd.c_str());
   return 2;
 }
+
+}  // namespace
+
+// Standard output is checked at the end: output that could not be written
+// (a full disk, /dev/full, a closed pipe) is exit 2 with the OS error.
+int main(int argc, char** argv) { return omnileap::platform::finishStdout("canlog", run(argc, argv), 2); }

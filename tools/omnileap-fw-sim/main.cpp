@@ -14,6 +14,7 @@
 #include "firmware/runtime/control_thread.hpp"
 #include "firmware/runtime/logger.hpp"
 #include "firmware/runtime/run_summary.hpp"
+#include "platform/output_file.hpp"
 #include "options.hpp"
 #include "recorder.hpp"
 #include "timing_run.hpp"
@@ -65,6 +66,10 @@ int main(int argc, char** argv) {
   run->hooks.after_tick = &Recorder::hook;
   run->hooks.ctx = &rec;
   HostRun host(o, rec, paced);
+  {
+    std::string err;
+    if (!host.openOutputs(err)) cli.fail("%s", err.c_str());
+  }
   host.start(*run);
   const int64_t t0 = platform::monotonicNs();
   pthread_t control;
@@ -79,7 +84,7 @@ int main(int argc, char** argv) {
   if (ro.logging()) fwrt::printLogCounts(logger, rings);
   if (!timing) {
     fwrt::printRunSummary(cli.prog(), *app, run->ran, wall_s, ro.tick_us > 0, ro.no_overrun_safe);
-    return rc;
+    return platform::finishStdout(cli.prog(), rc);
   }
-  return host.report(*app, *run, clocks.name(), rc);
+  return platform::finishStdout(cli.prog(), host.report(*app, *run, clocks.name(), rc));
 }

@@ -117,12 +117,7 @@ static void jsonHist(FILE* f, const Histogram& h) {
   std::fprintf(f, "]");
 }
 
-bool writeJson(const TimingReport& r, const std::string& path, std::string& err) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) {
-    err = "cannot write " + path;
-    return false;
-  }
+void writeJson(const TimingReport& r, FILE* f) {
   std::fprintf(f, "{\n  \"tool\": \"omnileap-fw-sim --timing\",\n  \"config\": \"%s\",\n  \"mode\": \"%s\",\n",
                r.config.c_str(), r.mode.c_str());
   std::fprintf(f, "  \"clock\": \"%s\",\n  \"stress\": %s,\n  \"ticks\": %llu,\n  \"stages\": {\n", r.clock.c_str(),
@@ -151,8 +146,9 @@ bool writeJson(const TimingReport& r, const std::string& path, std::string& err)
   for (int i = 0; i < kHistBins - 1; ++i) std::fprintf(f, "%s%lld", i ? ", " : "", (long long)histEdge(i));
   std::fprintf(f, "],\n  \"placement\": \"%s\",\n  \"throttle\": \"%s\",\n", jsonEsc(r.placement).c_str(),
                jsonEsc(r.throttle).c_str());
+  // steal/irq are -1 when /proc/stat cannot be read; never NaN (invalid JSON).
   std::fprintf(f, "  \"involuntary_switches\": %ld,\n  \"steal_ms\": %.1f,\n  \"irq_ms\": %.1f,\n", r.involuntary_switches,
-               r.steal_ms, r.irq_ms);
+               std::isfinite(r.steal_ms) ? r.steal_ms : -1.0, std::isfinite(r.irq_ms) ? r.irq_ms : -1.0);
   std::fprintf(f, "  \"model\": {");
   jsonSummaryFields(f, r.model);
   std::fprintf(f, "},\n  \"controller_by_phase\": {");
@@ -176,9 +172,6 @@ bool writeJson(const TimingReport& r, const std::string& path, std::string& err)
   for (size_t i = 0; i < r.warnings.size(); ++i)
     std::fprintf(f, "%s\"%s\"", i ? ", " : "", jsonEsc(r.warnings[i]).c_str());
   std::fprintf(f, "]\n}\n");
-  const bool ok = std::fclose(f) == 0;
-  if (!ok) err = "error writing " + path;
-  return ok;
 }
 
 std::vector<std::string> overBudget(const TimingReport& r) {

@@ -3,6 +3,8 @@
 // table and written as JSON.
 #pragma once
 
+#include <cstdio>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -73,7 +75,8 @@ struct TimingReport {
 };
 
 void printReport(const TimingReport& r);
-bool writeJson(const TimingReport& r, const std::string& path, std::string& err);
+// The report as JSON into f (the caller's platform::OutputFile checks the writes).
+void writeJson(const TimingReport& r, FILE* f);
 // Names of the stages whose max exceeded the budget.
 std::vector<std::string> overBudget(const TimingReport& r);
 

@@ -31,6 +31,13 @@ void HostRun::onControlStart(void* self, bool fifo) {
   }
 }
 
+bool HostRun::openOutputs(std::string& err) {
+  if (o_.json.empty()) return true;
+  if (json_.open(o_.json.c_str())) return true;
+  err = json_.message();
+  return false;
+}
+
 void HostRun::start(fwrt::ControlRun& run) {
   lost0_ = cpuLost(o_.run.cpu);
   if (o_.stress) stress_ = std::thread(busyLoop, &stress_stop_, fwrt::otherCpu(o_.run.cpu), &stress_cpu_);
@@ -103,16 +110,17 @@ int HostRun::report(const fw::FirmwareApp& a, const fwrt::ControlRun& run, const
   }
   r.jumps_issued = a.jumpsIssued();
   r.restarts = a.restarts();
-  rec_.fillReport(r);  // stages, tick, probe, jitter, model, landings (phase entries), by phase
+  rec_.fillReport(r);  // stages, tick, probe, jitter, model, by phase
+  r.jumps_landed = a.jumpsLanded();  // landed for real (estimator and phase), not LANDING entries
   r.safe = a.supervisor().safe();
   char why[fwrt::kDescribeCap];
   if (r.safe) r.safe_cause = fwrt::describeSafe(a, why, sizeof why);
   for (int i = 0; i < run.warnings.size; ++i) r.warnings.push_back(run.warnings.text[i]);
   printReport(r);
-  if (!o_.json.empty()) {
-    std::string err;
-    if (!writeJson(r, o_.json, err)) {
-      std::fprintf(stderr, "omnileap-fw-sim: %s\n", err.c_str());
+  if (json_.isOpen()) {
+    writeJson(r, json_.stream());
+    if (!json_.commit()) {
+      std::fprintf(stderr, "omnileap-fw-sim: %s\n", json_.message());
       return 1;
     }
   }

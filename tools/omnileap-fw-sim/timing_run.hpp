@@ -12,6 +12,7 @@
 #include "firmware/runtime/control_thread.hpp"
 #include "host_load.hpp"
 #include "options.hpp"
+#include "platform/output_file.hpp"
 #include "platform/rt_throttle.hpp"
 #include "recorder.hpp"
 
@@ -20,6 +21,9 @@ namespace omnileap::fwsim {
 class HostRun {
  public:
   HostRun(const SimOptions& o, Recorder& rec, bool paced);
+  // --json: the file created (under a temporary name, platform::OutputFile)
+  // before the run, so an unwritable path costs no measurement. false: err.
+  bool openOutputs(std::string& err);
   // Before the control thread: the machine's lost time so far, the --stress
   // thread (from this unpinned, SCHED_OTHER thread: one spawned by the pinned
   // control thread would inherit its one-CPU affinity), and the breather
@@ -47,6 +51,7 @@ class HostRun {
   std::atomic<bool> stress_stop_{false};
   std::atomic<int> stress_cpu_{-1};
   std::string throttle_note_;
+  platform::OutputFile json_;
 };
 
 }  // namespace omnileap::fwsim

@@ -24,6 +24,7 @@
 #include "hil/emulator/slcan_adapter_emulator.hpp"
 #include "omnileap_config.hpp"
 #include "platform/clock.hpp"
+#include "platform/output_file.hpp"
 #include "platform/realtime.hpp"
 #include "firmware/runtime/cli.hpp"
 
@@ -51,7 +52,8 @@ unchanged against it as a second process.
   --quiet             no summary at the end
   --help              this text
 At exit: a summary (model ticks, frames per bus, motors in motor mode, body
-height). Exit 0 ok, 1 a bus could not be opened, 2 bad usage.
+height). Exit 0 ok, 1 a bus could not be opened or standard output could not
+be written, 2 bad usage.
 )";
 
 std::atomic<bool> g_stop{false};
@@ -111,7 +113,7 @@ int main(int argc, char** argv) {
     } else if (a == "--lockstep") {
       lockstep = true;
     } else if (a == "--ticks") {
-      max_ticks = args.count(argv[i], args.value(i), 1, 1000000000LL);
+      max_ticks = args.count("--ticks", args.value(i), 1, 1000000000LL);
     } else if (a == "--quiet") {
       quiet = true;
     } else {
@@ -163,7 +165,11 @@ int main(int argc, char** argv) {
     if (!f.ok) std::fprintf(stderr, "omnileap-robot-emu: %s\n", f.message);
   }
   std::printf("ready\n");
-  std::fflush(stdout);
+  // The pty paths and "ready" are what the firmware's launcher waits for.
+  {
+    char msg[160];
+    if (!platform::checkStdout(msg, sizeof msg)) args.fail("%s", msg);
+  }
   signal(SIGINT, onSignal);
   signal(SIGTERM, onSignal);
 
@@ -230,5 +236,5 @@ int main(int argc, char** argv) {
                   (unsigned long long)waits, n > 0 ? double(step_sum_ns) * 1e-3 / double(n) : 0.0,
                   double(step_max_ns) * 1e-3);
   }
-  return 0;
+  return platform::finishStdout(args.prog(), 0);
 }

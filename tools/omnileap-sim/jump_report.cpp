@@ -36,46 +36,58 @@ void printSuccessLine(const std::vector<NamedResult>& results) {
   std::printf("%d of %zu jumps succeeded\n", ok, results.size());
 }
 
-bool writeJson(const std::string& path, const std::vector<NamedResult>& results) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) return false;
+namespace {
+// A JSON number: %.<prec>f, or null for NaN/Inf (which JSON cannot hold).
+std::string J(double v, int prec) {
+  if (!std::isfinite(v)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+const char* B(bool b) { return b ? "true" : "false"; }
+}  // namespace
+
+void writeJson(FILE* f, const std::vector<NamedResult>& results) {
   std::fprintf(f, "[\n");
   const char* joints[12] = {"FR_abad", "FR_hip", "FR_knee", "FL_abad", "FL_hip", "FL_knee",
                             "RR_abad", "RR_hip", "RR_knee", "RL_abad", "RL_hip", "RL_knee"};
   for (size_t k = 0; k < results.size(); ++k) {
     const auto& n = results[k];
     const auto& r = n.r;
-    std::fprintf(f, "  {\"direction\": \"%s\", \"direction_deg\": %.3f, \"distance_m\": %.4f,\n", n.direction.c_str(),
-                 n.direction_deg, r.command.distance_m);
-    std::fprintf(f, "   \"commanded\": {\"x\": %.5f, \"y\": %.5f, \"yaw\": %.5f},\n", r.commanded.x(), r.commanded.y(),
-                 r.commanded.z());
-    std::fprintf(f, "   \"achieved\": {\"x\": %.5f, \"y\": %.5f, \"yaw\": %.5f},\n", r.achieved.x(), r.achieved.y(),
-                 r.achieved.z());
-    std::fprintf(f, "   \"error_rel\": %.4f, \"success\": %s, \"clamped\": %s,\n", relativeError(r),
-                 r.success ? "true" : "false", r.clamped ? "true" : "false");
-    std::fprintf(f, "   \"takeoff_time_s\": %.4f, \"pushoff_s\": %.4f, \"flight_s\": %.4f, \"apex_m\": %.4f, \"apex_abs_m\": %.4f,\n",
-                 r.t_liftoff, r.pushoff_s, r.flight_s, r.apex_m, r.apex_abs_m);
-    std::fprintf(f, "   \"peak_abs_torque\": %.3f, \"torque_limit\": %.1f, \"max_torque_ratio\": %.4f,\n",
-                 r.peak_abs_torque, r.torque_limit, r.max_torque_ratio);
-    std::fprintf(f, "   \"peak_commanded_torque\": %.3f, \"max_commanded_ratio\": %.4f,\n", r.peak_commanded_torque,
-                 r.max_commanded_ratio);
+    std::fprintf(f, "  {\"direction\": \"%s\", \"direction_deg\": %s, \"distance_m\": %s,\n", n.direction.c_str(),
+                 J(n.direction_deg, 3).c_str(), J(r.command.distance_m, 4).c_str());
+    std::fprintf(f, "   \"commanded\": {\"x\": %s, \"y\": %s, \"yaw\": %s},\n", J(r.commanded.x(), 5).c_str(),
+                 J(r.commanded.y(), 5).c_str(), J(r.commanded.z(), 5).c_str());
+    std::fprintf(f, "   \"achieved\": {\"x\": %s, \"y\": %s, \"yaw\": %s},\n", J(r.achieved.x(), 5).c_str(),
+                 J(r.achieved.y(), 5).c_str(), J(r.achieved.z(), 5).c_str());
+    std::fprintf(f, "   \"error_rel\": %s, \"success\": %s, \"clamped\": %s,\n", J(relativeError(r), 4).c_str(),
+                 B(r.success), B(r.clamped));
+    std::fprintf(f,
+                 "   \"takeoff_time_s\": %s, \"pushoff_s\": %s, \"flight_s\": %s, \"apex_m\": %s, \"apex_abs_m\": %s,\n",
+                 J(r.t_liftoff, 4).c_str(), J(r.pushoff_s, 4).c_str(), J(r.flight_s, 4).c_str(), J(r.apex_m, 4).c_str(),
+                 J(r.apex_abs_m, 4).c_str());
+    std::fprintf(f, "   \"peak_abs_torque\": %s, \"torque_limit\": %s, \"max_torque_ratio\": %s,\n",
+                 J(r.peak_abs_torque, 3).c_str(), J(r.torque_limit, 1).c_str(), J(r.max_torque_ratio, 4).c_str());
+    std::fprintf(f, "   \"peak_commanded_torque\": %s, \"max_commanded_ratio\": %s,\n", J(r.peak_commanded_torque, 3).c_str(),
+                 J(r.max_commanded_ratio, 4).c_str());
     std::fprintf(f, "   \"peak_abs_torque_per_joint\": {");
     for (int j = 0; j < 12; ++j)
-      std::fprintf(f, "%s\"%s\": {\"tau\": %.3f, \"tau_ff\": %.3f, \"tau_cmd\": %.3f, \"limit\": %.1f}", j ? ", " : "",
-                   joints[j], r.peak_abs_tau[j], r.peak_abs_tau_ff[j], r.peak_abs_tau_cmd[j],
-                   config::kRobot.limits.tau_max[j % 3]);
+      std::fprintf(f, "%s\"%s\": {\"tau\": %s, \"tau_ff\": %s, \"tau_cmd\": %s, \"limit\": %s}", j ? ", " : "",
+                   joints[j], J(r.peak_abs_tau[j], 3).c_str(), J(r.peak_abs_tau_ff[j], 3).c_str(),
+                   J(r.peak_abs_tau_cmd[j], 3).c_str(), J(config::kRobot.limits.tau_max[j % 3], 1).c_str());
     std::fprintf(f, "},\n");
-    std::fprintf(f, "   \"min_friction_margin_n\": %.3f, \"body_contact\": %s,\n", r.min_friction_margin,
-                 r.body_contact ? "true" : "false");
-    std::fprintf(f, "   \"roll_landing_deg\": %.3f, \"pitch_landing_deg\": %.3f, \"max_abs_roll_deg\": %.3f, \"max_abs_pitch_deg\": %.3f,\n",
-                 r.roll_landing_deg, r.pitch_landing_deg, r.max_abs_roll_deg, r.max_abs_pitch_deg);
-    std::fprintf(f, "   \"end_speed\": %.4f, \"end_rate\": %.4f, \"lifted_off\": %s, \"touched_down\": %s, \"went_safe\": %s, \"timed_out\": %s}%s\n",
-                 r.end_speed, r.end_rate, r.lifted_off ? "true" : "false", r.touched_down ? "true" : "false",
-                 r.went_safe ? "true" : "false", r.timed_out ? "true" : "false", k + 1 < results.size() ? "," : "");
+    std::fprintf(f, "   \"min_friction_margin_n\": %s, \"body_contact\": %s,\n", J(r.min_friction_margin, 3).c_str(),
+                 B(r.body_contact));
+    std::fprintf(f,
+                 "   \"roll_landing_deg\": %s, \"pitch_landing_deg\": %s, \"max_abs_roll_deg\": %s, \"max_abs_pitch_deg\": %s,\n",
+                 J(r.roll_landing_deg, 3).c_str(), J(r.pitch_landing_deg, 3).c_str(), J(r.max_abs_roll_deg, 3).c_str(),
+                 J(r.max_abs_pitch_deg, 3).c_str());
+    std::fprintf(f,
+                 "   \"end_speed\": %s, \"end_rate\": %s, \"lifted_off\": %s, \"touched_down\": %s, \"went_safe\": %s, \"timed_out\": %s}%s\n",
+                 J(r.end_speed, 4).c_str(), J(r.end_rate, 4).c_str(), B(r.lifted_off), B(r.touched_down), B(r.went_safe),
+                 B(r.timed_out), k + 1 < results.size() ? "," : "");
   }
   std::fprintf(f, "]\n");
-  std::fclose(f);
-  return true;
 }
 
 }  // namespace omnileap::simtool

@@ -1,6 +1,7 @@
 // Per-jump reports of omnileap-sim: the terminal table and the JSON array.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,9 @@ struct NamedResult {
 void printTable(const std::vector<NamedResult>& results);
 // "N of M jumps succeeded" (also printed under --quiet).
 void printSuccessLine(const std::vector<NamedResult>& results);
-bool writeJson(const std::string& path, const std::vector<NamedResult>& results);
+// The JSON array, one object per jump; a NaN or Inf value is written as
+// null (JSON has no NaN). Errors are the caller's stream's (OutputFile).
+void writeJson(FILE* f, const std::vector<NamedResult>& results);
 // Landing displacement error relative to the commanded distance.
 double relativeError(const hil::JumpResult& r);
 

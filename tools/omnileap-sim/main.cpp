@@ -11,7 +11,14 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cfloat>
+
+#include "firmware/runtime/cli.hpp"
 #include "hil/closed_loop/jump_trial.hpp"
+#include "platform/output_file.hpp"
 #include "jump_report.hpp"
 #include "plots.hpp"
 #include "tick_log.hpp"
@@ -20,6 +27,8 @@ using namespace omnileap;
 using simtool::NamedResult;
 
 namespace {
+
+constexpr long long kMaxSweep = 100000;  // ~1 s of model time each
 
 const char* kUsage = R"(usage: omnileap-sim MODE [options]
 
@@ -50,8 +59,16 @@ The speed line gives two figures: the closed loop alone (controller + model,
 what make bench's closed_loop_real_time_factor measures) and the run's wall
 time with writing the 1 kHz CSV; the plots, drawn afterwards, are in neither.
 
+Numbers are checked whole: --count 1..1000, --sweep 1..100000, --seed
+0..4294967295 (whole numbers), angles and distances finite; a jump beyond
+the reach is refused before the run. Every output (JSON, CSV, plot script)
+is opened before the run and written under a temporary name, renamed into
+place only when complete; a failed write names the file and the OS error.
+NaN or Inf never reaches the JSON (written as null).
+
 exit status: 0 every jump succeeded, 1 at least one jump failed,
-             2 usage error or an output file could not be written
+             2 usage error or an output (a file, standard output) could not
+               be written
 )";
 
 [[noreturn]] void die(const std::string& msg) {
@@ -59,12 +76,10 @@ exit status: 0 every jump succeeded, 1 at least one jump failed,
   std::exit(2);
 }
 
-double number(const char* s, const char* what) {
-  if (!s) die(std::string("missing ") + what);
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0' || !std::isfinite(v)) die(std::string(what) + " is not a number: '" + s + "'");
-  return v;
+// An output that could not be written: the path and the OS error, exit 2.
+[[noreturn]] void outputFailed(const char* msg) {
+  std::fprintf(stderr, "omnileap-sim: %s\n", msg);
+  std::exit(2);
 }
 
 struct Dir {
@@ -74,21 +89,11 @@ struct Dir {
 const Dir kEight[8] = {{"front", 0},        {"back", 180},        {"left", 90},       {"right", -90},
                        {"front-left", 45},  {"front-right", -45}, {"rear-left", 135}, {"rear-right", -135}};
 
-void checkReach(double deg, double dist, double yaw_deg) {
-  const double reach = jump::reachAlong(deg * M_PI / 180.0, config::kJump.takeoff_vz);
-  if (dist < 0) die("distance must be >= 0");
-  if (dist > reach + 1e-12) {
-    char b[200];
-    std::snprintf(b, sizeof b, "%.3f m at %.1f deg is beyond Table I's reach in that direction (%.3f m)", dist, deg,
-                  reach);
-    die(b);
-  }
-  const jump::TakeoffTarget t = jump::mapJumpCommand({deg * M_PI / 180, 0.0, 0.0});
-  if (std::abs(yaw_deg) * M_PI / 180 > t.max_yaw + 1e-12) {
-    char b[200];
-    std::snprintf(b, sizeof b, "yaw %.1f deg is beyond the reachable %.1f deg", yaw_deg, t.max_yaw * 180 / M_PI);
-    die(b);
-  }
+// The rule omnileap-fw's --program applies too (jump::validateJumpCommand).
+void checkReach(const char* opt, double deg, double dist, double yaw_deg) {
+  char why[jump::kJumpCheckCap];
+  if (!jump::validateJumpCommand({deg * M_PI / 180.0, dist, yaw_deg * M_PI / 180.0}, why, sizeof why))
+    die(std::string(opt) + ": " + why);
 }
 
 void mkdirs(const std::string& path) {
@@ -112,38 +117,39 @@ int main(int argc, char** argv) {
   double jdir = 0, jdist = 0, jyaw = 0, seq_dist = 0.15;
   int count = 5, sweep_n = 0;
   unsigned seed = 1;
+  // Every number through the one strict parser (firmware/runtime/cli.hpp):
+  // the whole value, finite, in range, or exit 2 naming the option.
+  const fwrt::Cli cli("omnileap-sim", argc, argv);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&](const char* what) -> const char* {
       if (i + 1 >= argc) die(std::string(a) + " needs " + what);
       return argv[++i];
     };
+    // Any finite real: the jump's own limits are checkReach's, with the reach in the message.
+    auto real = [&](const char* what) { return cli.real(what, next(what), -DBL_MAX, DBL_MAX); };
     if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
       return 0;
     } else if (a == "--jump") {
       mode = "jump";
-      jdir = number(next("DIR_DEG"), "DIR_DEG");
-      jdist = number(next("DIST_M"), "DIST_M");
+      jdir = real("--jump DIR_DEG");
+      jdist = real("--jump DIST_M");
     } else if (a == "--yaw") {
-      jyaw = number(next("DEG"), "yaw");
+      jyaw = real("--yaw");
     } else if (a == "--sequence") {
       mode = "sequence";
       seq = next("eight|consecutive");
       if (seq != "eight" && seq != "consecutive") die("unknown sequence '" + seq + "' (eight, consecutive)");
     } else if (a == "--count") {
-      const double c = number(next("N"), "count");
-      if (c < 1 || c > 1000 || c != std::floor(c)) die("--count takes a whole number from 1 to 1000");
-      count = int(c);
+      count = int(cli.count("--count", next("N"), 1, 1000));
     } else if (a == "--distance") {
-      seq_dist = number(next("M"), "distance");
+      seq_dist = real("--distance");
     } else if (a == "--sweep") {
       mode = "sweep";
-      const double c = number(next("N"), "sweep count");
-      if (c < 1 || c != std::floor(c)) die("--sweep takes a whole number >= 1");
-      sweep_n = int(c);
+      sweep_n = int(cli.count("--sweep", next("N"), 1, kMaxSweep));
     } else if (a == "--seed") {
-      seed = unsigned(number(next("S"), "seed"));
+      seed = unsigned(cli.count("--seed", next("S"), 0, 4294967295LL));  // mt19937's 32-bit seed
     } else if (a == "--json") {
       json = next("FILE");
     } else if (a == "--csv") {
@@ -164,7 +170,7 @@ int main(int argc, char** argv) {
   // The plan of jumps.
   std::vector<NamedResult> plan;
   auto add = [&](const std::string& name, double deg, double dist, double yaw_deg) {
-    checkReach(deg, dist, yaw_deg);
+    checkReach(mode == "jump" ? "--jump" : "--distance", deg, dist, yaw_deg);
     NamedResult n;
     n.direction = name;
     n.direction_deg = deg;
@@ -198,10 +204,26 @@ int main(int argc, char** argv) {
   static hil::ClosedLoop loop;
   simtool::CsvTickLog log;
   const bool want_csv = mode != "sweep" || csv_given;
+  // Every output is opened (under a temporary name) before the run, so an
+  // unwritable path costs no simulation; each is renamed into place only
+  // when completely written (platform::OutputFile).
   if (want_csv) {
     mkdirs(dirOf(csv));
-    if (!log.open(csv)) die("cannot write " + csv);
+    if (!log.open(csv)) outputFailed(log.message());
     loop.setObserver(&log);
+  }
+  platform::OutputFile json_out;
+  if (!json.empty()) {
+    mkdirs(dirOf(json));
+    if (!json_out.open(json.c_str())) outputFailed(json_out.message());
+  }
+  const bool want_plots = want_csv && !no_plots;
+  if (want_plots) {
+    mkdirs(plots);
+    if (::access(plots.c_str(), W_OK) != 0) {
+      const std::string m = "cannot write plots into " + plots + ": " + std::strerror(errno);
+      outputFailed(m.c_str());
+    }
   }
   loop.resetStanding();
   const bool reset_each = (mode == "sequence" && seq == "eight") || mode == "sweep";
@@ -229,7 +251,11 @@ int main(int argc, char** argv) {
   sim_time += loop.time();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (mode == "sweep") std::fprintf(stderr, "\n");
-  log.close();
+  int rc_out = 0;  // 2 when an output could not be written
+  if (want_csv && !log.close()) {
+    std::fprintf(stderr, "omnileap-sim: %s\n", log.message());
+    rc_out = 2;
+  }
 
   if (!quiet) simtool::printTable(plan);
   else simtool::printSuccessLine(plan);
@@ -260,19 +286,26 @@ int main(int argc, char** argv) {
                   100 * errs[errs.size() / 2], 100 * errs[size_t(0.9 * double(errs.size() - 1))], 100 * errs.back());
     std::printf("\nsweep: peak torque / limit over all jumps: commanded %.3f, applied %.3f\n", cmd_ratio, applied_ratio);
   }
-  if (!json.empty()) {
-    mkdirs(dirOf(json));
-    if (!simtool::writeJson(json, plan)) die("cannot write " + json);
-    std::printf("JSON: %s\n", json.c_str());
+  if (json_out.isOpen()) {
+    simtool::writeJson(json_out.stream(), plan);
+    if (json_out.commit()) {
+      std::printf("JSON: %s\n", json.c_str());
+    } else {
+      std::fprintf(stderr, "omnileap-sim: %s\n", json_out.message());
+      rc_out = 2;
+    }
   }
-  if (want_csv) std::printf("CSV (1 kHz): %s\n", csv.c_str());
-  if (want_csv && !no_plots && !plan.empty()) {
-    mkdirs(plots);
+  if (want_csv && rc_out == 0) std::printf("CSV (1 kHz): %s\n", csv.c_str());
+  if (want_plots && rc_out == 0 && !plan.empty()) {
     std::string written;
+    bool missing = false;
     // Plots cover the first jump (the CSV holds the whole run).
-    if (simtool::plotRun(csv, plots, plan[0].r, first_landing, written)) std::printf("plots: %s\n", written.c_str());
+    if (simtool::plotRun(csv, plots, plan[0].r, first_landing, written, missing))
+      std::printf("plots: %s\n", written.c_str());
+    else if (!missing)
+      rc_out = 2;
   }
   int ok = 0;
   for (const auto& n : plan) ok += n.r.success;
-  return ok == int(plan.size()) ? 0 : 1;
+  return platform::finishStdout("omnileap-sim", rc_out ? rc_out : ok == int(plan.size()) ? 0 : 1, 2);
 }

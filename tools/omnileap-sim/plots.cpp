@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "platform/output_file.hpp"
 #include "tick_log.hpp"
 
 namespace omnileap::simtool {
@@ -12,14 +13,20 @@ std::string col(const std::string& n) { return std::to_string(CsvTickLog::column
 }  // namespace
 
 bool plotRun(const std::string& csv, const std::string& dir, const hil::JumpResult& j, double landing_start,
-             std::string& written) {
+             std::string& written, bool& missing) {
+  missing = false;
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    missing = true;
     std::fprintf(stderr, "omnileap-sim: gnuplot not found (apt-get install gnuplot-nox): no plots\n");
     return false;
   }
   const std::string script = dir + "/plots.gp";
-  FILE* f = std::fopen(script.c_str(), "w");
-  if (!f) return false;
+  platform::OutputFile out;
+  if (!out.open(script.c_str())) {
+    std::fprintf(stderr, "omnileap-sim: %s\n", out.message());
+    return false;
+  }
+  FILE* f = out.stream();
   const auto& lim = config::kRobot.limits.tau_max;
   const double t0 = j.t_command - 0.05, t1 = j.t_end;
   // noenhanced: "tau_ff" is a name, not tau with a subscript f.
@@ -79,7 +86,10 @@ bool plotRun(const std::string& csv, const std::string& dir, const hil::JumpResu
                  col(std::string("p_ref_") + y).c_str());
   }
   std::fprintf(f, "unset multiplot\n");
-  std::fclose(f);
+  if (!out.commit()) {
+    std::fprintf(stderr, "omnileap-sim: %s\n", out.message());
+    return false;
+  }
   const std::string cmd = "gnuplot '" + script + "' 2>'" + dir + "/gnuplot.log'";
   if (std::system(cmd.c_str()) != 0) {
     std::fprintf(stderr, "omnileap-sim: gnuplot failed, see %s/gnuplot.log\n", dir.c_str());

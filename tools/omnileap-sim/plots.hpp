@@ -10,8 +10,10 @@
 
 namespace omnileap::simtool {
 
-// Returns false (with a message on stderr) when gnuplot is missing or fails.
+// Returns false (with a message on stderr) when the script cannot be
+// written or gnuplot fails. gnuplot missing: a note on stderr, no plots,
+// `missing` set (not a failure: the plots are optional).
 bool plotRun(const std::string& csv, const std::string& out_dir, const hil::JumpResult& first_jump,
-             double landing_start, std::string& written);
+             double landing_start, std::string& written, bool& missing);
 
 }  // namespace omnileap::simtool

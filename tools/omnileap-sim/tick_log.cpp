@@ -33,8 +33,8 @@ int CsvTickLog::columnOf(const std::string& name) {
 }
 
 bool CsvTickLog::open(const std::string& path) {
-  f_ = std::fopen(path.c_str(), "w");
-  if (!f_) return false;
+  if (!out_.open(path.c_str())) return false;
+  f_ = out_.stream();
   const auto h = header();
   for (size_t i = 0; i < h.size(); ++i) std::fprintf(f_, "%s%s", i ? "," : "", h[i].c_str());
   std::fprintf(f_, "\n");
@@ -53,6 +53,10 @@ struct ScopeTimer {
 
 void CsvTickLog::onTick(const hil::TickRecord& r) {
   if (!f_) return;
+  if (std::ferror(f_)) {  // a write failed (disk full): stop formatting, close() reports it
+    f_ = nullptr;
+    return;
+  }
   const ScopeTimer timer(seconds_);
   std::fprintf(f_, "%.4f,%d", r.t + offset_, int(r.phase));
   auto v3 = [&](const Vec3& v) { std::fprintf(f_, ",%.6g,%.6g,%.6g", v.x(), v.y(), v.z()); };
@@ -70,10 +74,10 @@ void CsvTickLog::onTick(const hil::TickRecord& r) {
   std::fprintf(f_, ",%d\n", r.body_contact ? 1 : 0);
 }
 
-void CsvTickLog::close() {
+bool CsvTickLog::close() {
   const ScopeTimer timer(seconds_);
-  if (f_) std::fclose(f_);
   f_ = nullptr;
+  return out_.commit();
 }
 
 }  // namespace omnileap::simtool

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "firmware/runtime/cli.hpp"
+#include "platform/output_file.hpp"
 #include "tools/qp-gen/shortest_double.hpp"
 #include "tools/qp-gen/vmc_qp_draw.hpp"
 
@@ -33,7 +34,9 @@ const char* kUsage =
     "                  idx, 4 feet x (x y z) relative to the CoM [m], a_ref [m/s^2],\n"
     "                  wdot_ref [rad/s^2], and c = N'QN, the constant the QP leaves\n"
     "                  out (objective + c is the tracking cost, >= 0)\n"
-    "Exit status: 0 written, 1 a file could not be written, 2 usage error.\n";
+    "Files are written under a temporary name and renamed into place when complete.\n"
+    "Exit status: 0 written, 1 a file (or standard output) could not be written,\n"
+    "2 usage error.\n";
 
 void put(std::FILE* f, double v, bool first = false) {
   if (!first) std::fputc(' ', f);
@@ -62,11 +65,9 @@ void writeMeta(std::FILE* f, long idx, const VmcParams& v, double c) {
   std::fputc('\n', f);
 }
 
-std::FILE* openOut(const omnileap::fwrt::Cli& args, const std::string& path) {
-  if (path == "-") return stdout;
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) args.fail("cannot write %s: %s", path.c_str(), std::strerror(errno));
-  return f;
+// Opened before anything is drawn; renamed into place only when complete.
+void openOut(const omnileap::fwrt::Cli& args, omnileap::platform::OutputFile& out, const std::string& path) {
+  if (!out.open(path.c_str())) args.fail("%s", out.message());
 }
 
 }  // namespace
@@ -80,8 +81,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") { std::fputs(kUsage, stdout); return 0; }
-    if (a == "--count") count = long(args.count(argv[i], args.value(i), 0, 100000000));
-    else if (a == "--seed") seed = (unsigned long long)args.count(argv[i], args.value(i), 0, 0x7fffffffffffffffLL);
+    if (a == "--count") count = long(args.count("--count", args.value(i), 0, 100000000));
+    else if (a == "--seed") seed = (unsigned long long)args.count("--seed", args.value(i), 0, 0x7fffffffffffffffLL);
     else if (a == "--out") out_path = args.value(i);
     else if (a == "--meta") meta_path = args.value(i);
     else if (a == "--mode") {
@@ -90,8 +91,11 @@ int main(int argc, char** argv) {
       traj = m == "traj";
     } else args.usageError("unknown argument %s", a.c_str());
   }
-  std::FILE* out = openOut(args, out_path);
-  std::FILE* meta = meta_path.empty() ? nullptr : openOut(args, meta_path);
+  omnileap::platform::OutputFile out_file, meta_file;
+  openOut(args, out_file, out_path);
+  if (!meta_path.empty()) openOut(args, meta_file, meta_path);
+  std::FILE* out = out_file.stream();
+  std::FILE* meta = meta_file.stream();
   if (meta) std::fputs("# idx r1x r1y r1z ... r4z ax ay az wdx wdy wdz c\n", meta);
   PyRandom rng(seed);
   // traj draws its oscillators once from the stream; iid draws every instance.
@@ -103,9 +107,7 @@ int main(int argc, char** argv) {
     writeInstance(out, q);
     if (meta) writeMeta(meta, k, v, q.c);
   }
-  bool ok = std::fflush(out) == 0 && !std::ferror(out);
-  if (out != stdout) ok = std::fclose(out) == 0 && ok;
-  if (meta) ok = std::fclose(meta) == 0 && ok;
-  if (!ok) args.fail("write error");
+  if (meta && !meta_file.commit()) args.fail("%s", meta_file.message());
+  if (!out_file.commit()) args.fail("%s", out_file.message());
   return 0;
 }

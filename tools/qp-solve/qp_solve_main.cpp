@@ -6,7 +6,13 @@
 #include <iostream>
 #include <string>
 
+#include <sys/stat.h>
+
+#include <cerrno>
+
 #include "control/qp/dense_qp.hpp"
+#include "firmware/runtime/cli.hpp"
+#include "platform/output_file.hpp"
 #include "tools/qp-solve/qp_text.hpp"
 
 using namespace omnileap::qp;
@@ -32,7 +38,10 @@ const char* kUsage =
     "  --warm         warm-start each problem from the previous answer of the same\n"
     "                 capacity (for consecutive, similar problems, e.g. control ticks);\n"
     "                 the answers are those of cold solves\n"
-    "Exit status: 0 all lines parsed, 1 some line was malformed, 2 usage or file error.\n";
+    "Numbers are checked whole: --max-iter 0..100000000; n and m of a line are\n"
+    "checked against the sizes above before anything is read into memory.\n"
+    "Exit status: 0 all lines parsed, 1 some line was malformed, 2 usage or file error\n"
+    "(a FILE that cannot be read, a directory, standard output that cannot be written).\n";
 
 int g_max_iter = -1;
 bool g_warm = false;
@@ -76,7 +85,7 @@ bool processStream(std::istream& in, const std::string& name) {
       ok = false;
       continue;
     }
-    if (!dispatch(q)) {
+    if (!dispatch(q)) {  // (parseLine already refuses sizes beyond the largest capacity)
       std::fprintf(stderr, "qp-solve: %s:%zu: size n=%d m=%d not supported (n <= 24, m <= 48)\n", name.c_str(), ln,
                    q.n, q.m);
       std::printf("parse_error\n");
@@ -87,9 +96,10 @@ bool processStream(std::istream& in, const std::string& name) {
   return ok;
 }
 
-}  // namespace
+constexpr long long kMaxIter = 100000000;
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
+  const omnileap::fwrt::Cli cli("qp-solve", argc, argv);
   bool ok = true;
   int files = 0;
   for (int i = 1; i < argc; ++i) {
@@ -97,11 +107,7 @@ int main(int argc, char** argv) {
     if (a == "--help" || a == "-h") { std::fputs(kUsage, stdout); return 0; }
     if (a == "--warm") { g_warm = true; continue; }
     if (a == "--max-iter") {
-      char* end = nullptr;
-      const long k = i + 1 < argc ? std::strtol(argv[i + 1], &end, 10) : -1;
-      if (i + 1 >= argc || *end || k < 0) { std::fprintf(stderr, "qp-solve: --max-iter needs a count >= 0\n"); return 2; }
-      g_max_iter = int(k);
-      ++i;
+      g_max_iter = int(cli.count("--max-iter", cli.value(i), 0, kMaxIter));
       continue;
     }
     if (a.size() > 1 && a[0] == '-') { std::fprintf(stderr, "qp-solve: unknown option %s (try --help)\n", a.c_str()); return 2; }
@@ -112,10 +118,22 @@ int main(int argc, char** argv) {
     if (a == "--warm") continue;
     ++files;
     if (a == "-") { ok = processStream(std::cin, "<stdin>") && ok; continue; }
+    struct stat st;
+    if (::stat(a.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+      std::fprintf(stderr, "qp-solve: cannot read %s: %s\n", a.c_str(), std::strerror(EISDIR));
+      return 2;
+    }
     std::ifstream f(a);
     if (!f) { std::fprintf(stderr, "qp-solve: cannot open %s: %s\n", a.c_str(), std::strerror(errno)); return 2; }
     ok = processStream(f, a) && ok;
+    if (f.bad()) { std::fprintf(stderr, "qp-solve: cannot read %s: %s\n", a.c_str(), std::strerror(errno)); return 2; }
   }
   if (files == 0) ok = processStream(std::cin, "<stdin>");
   return ok ? 0 : 1;
 }
+
+}  // namespace
+
+// Standard output checked at the end: a result that could not be written is
+// exit 2 with the OS error, never 0.
+int main(int argc, char** argv) { return omnileap::platform::finishStdout("qp-solve", run(argc, argv), 2); }

@@ -26,6 +26,11 @@ inline bool isSkippable(const std::string& line) {
   return true;
 }
 
+// The largest problem any caller solves (qp-solve's biggest capacity): the
+// sizes are checked against it before anything is reserved, so a 12-byte
+// header "10000 10000" is a message, not 1.6 GB.
+inline constexpr int kMaxN = 24, kMaxM = 48;
+
 // Parses one problem line; on failure returns false and sets err.
 inline bool parseLine(const std::string& line, DenseQp& q, std::string& err) {
   const char* p = line.c_str();
@@ -43,6 +48,11 @@ inline bool parseLine(const std::string& line, DenseQp& q, std::string& err) {
   };
   if (!readInt(q.n, "n") || !readInt(q.m, "m")) return false;
   if (q.n < 1) { err = "n must be >= 1"; return false; }
+  if (q.n > kMaxN || q.m > kMaxM) {
+    err = "size n=" + std::to_string(q.n) + " m=" + std::to_string(q.m) + " not supported (n <= " +
+          std::to_string(kMaxN) + ", m <= " + std::to_string(kMaxM) + ")";
+    return false;
+  }
   const size_t n = size_t(q.n), m = size_t(q.m);
   const size_t want = n * n + n + m * n + 2 * m;
   std::vector<double> v;
@@ -52,14 +62,21 @@ inline bool parseLine(const std::string& line, DenseQp& q, std::string& err) {
     if (!*p) break;
     char* end = nullptr;
     const double x = std::strtod(p, &end);
-    if (end == p || (*end && *end != ' ' && *end != '\t' && *end != '\r' && *end != '\n')) {
+    // "inf" / "-inf" are bounds; NaN is no number.
+    if (end == p || std::isnan(x) || (*end && *end != ' ' && *end != '\t' && *end != '\r' && *end != '\n')) {
       size_t len = 0;
       while (p[len] && p[len] != ' ' && p[len] != '\t' && len < 20) ++len;
       err = "not a number: '" + std::string(p, len) + "' (field " + std::to_string(v.size() + 3) + ")";
       return false;
     }
+    if (v.size() == want) break;  // one too many: reported below, without storing the rest
     v.push_back(x);
     p = end;
+  }
+  if (v.size() == want && *p) {
+    err = "more than the " + std::to_string(want) + " numbers after 'n m' for n=" + std::to_string(n) +
+          " m=" + std::to_string(m);
+    return false;
   }
   if (v.size() != want) {
     err = "expected " + std::to_string(want) + " numbers after 'n m' for n=" + std::to_string(n) +

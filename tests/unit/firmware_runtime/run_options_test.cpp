@@ -135,4 +135,19 @@ TEST(FwRuntimeRunOptions, ProgramTakesRepeatAndDwell) {
   EXPECT_DOUBLE_EQ(p.dwell_s, 2.0);
   o.program_text = "0:abc";
   EXPECT_EXIT(fwrt::loadProgram(cli, o, p), ::testing::ExitedWithCode(2), "test: --program: .*jump 1");
+  // Refused before anything moves, with the reason: beyond the reach, empty.
+  o.program_text = "0:15";
+  EXPECT_EXIT(fwrt::loadProgram(cli, o, p), ::testing::ExitedWithCode(2),
+              "test: --program: jump 1 \\(\"0:15\"\\): 15 m at 0.0 deg is beyond Table I's reach in that direction "
+              "\\(0.272 m\\)");
+  o.program_text = "";
+  EXPECT_EXIT(fwrt::loadProgram(cli, o, p), ::testing::ExitedWithCode(2), "test: --program: empty jump program");
+}
+
+TEST(FwRuntimeRunOptions, AnEmptyProgramIsKeptForLoadProgramToRefuse) {
+  Argv a({"x", "--program", ""});
+  fwrt::RunOptions o = fwrt::RunOptions::defaults();
+  ASSERT_TRUE(parseAll(a, o));
+  ASSERT_NE(o.program_text, nullptr);
+  EXPECT_STREQ(o.program_text, "");
 }
