@@ -5,9 +5,72 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 namespace omnileap::platform {
+
+namespace {
+
+// The temporary files still open, removed by an atexit handler when the
+// process ends through exit() (a usage error, Cli::fail) with an output
+// uncommitted: destructors of locals do not run then. Opens and commits
+// happen on the main thread.
+constexpr int kMaxOpen = 16;
+OutputFile* g_open[kMaxOpen] = {};
+bool g_atexit = false;
+
+void removeUncommitted() {
+  for (OutputFile*& o : g_open)
+    if (o) {
+      o->discard();
+      o = nullptr;
+    }
+}
+
+void track(OutputFile* o) {
+  if (!g_atexit) g_atexit = std::atexit(&removeUncommitted) == 0;
+  for (OutputFile*& slot : g_open)
+    if (!slot) {
+      slot = o;
+      return;
+    }
+}
+
+void untrack(OutputFile* o) {
+  for (OutputFile*& slot : g_open)
+    if (slot == o) slot = nullptr;
+}
+
+// Standard output's first OS error (captureStdoutErrors).
+int g_stdout_err = 0;
+
+ssize_t stdoutWrite(void*, const char* buf, size_t n) {
+  size_t done = 0;
+  while (done < n) {
+    const ssize_t k = ::write(1, buf + done, n - done);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) {
+      if (g_stdout_err == 0) g_stdout_err = k < 0 ? errno : EIO;
+      errno = g_stdout_err;
+      return -1;
+    }
+    done += size_t(k);
+  }
+  return ssize_t(n);
+}
+
+}  // namespace
+
+void captureStdoutErrors() {
+  cookie_io_functions_t io{};
+  io.write = &stdoutWrite;
+  std::FILE* f = ::fopencookie(nullptr, "w", io);
+  if (!f) return;  // keep the plain stdout: errors are still seen, as EIO
+  std::setvbuf(f, nullptr, ::isatty(1) ? _IOLBF : _IOFBF, BUFSIZ);
+  std::fflush(stdout);
+  stdout = f;  // glibc: stdin, stdout and stderr are ordinary variables
+}
 
 long OutputFile::cookieWrite(void* self, const char* buf, size_t n) {
   auto* o = static_cast<OutputFile*>(self);
@@ -81,6 +144,7 @@ bool OutputFile::open(const char* path) {
     tmp_[0] = '\0';
     return false;
   }
+  if (!in_place_) track(this);
   cookie_io_functions_t io{};
   io.write = [](void* c, const char* b, size_t n) -> ssize_t { return ssize_t(cookieWrite(c, b, n)); };
   io.close = &cookieClose;
@@ -106,10 +170,11 @@ bool OutputFile::commit() {
     return false;
   }
   done_ = true;
+  untrack(this);
   if (is_stdout_) {
     errno = 0;
     const bool flushed = std::fflush(stdout) == 0;
-    const int e = errno;
+    const int e = g_stdout_err ? g_stdout_err : errno;
     f_ = nullptr;
     if (!flushed || std::ferror(stdout)) {
       fail("cannot write", e);
@@ -140,6 +205,7 @@ bool OutputFile::commit() {
 }
 
 void OutputFile::discard() {
+  untrack(this);
   if (f_ && !is_stdout_) std::fclose(f_);
   f_ = nullptr;
   if (fd_ >= 0) ::close(fd_);
@@ -151,7 +217,7 @@ void OutputFile::discard() {
 bool checkStdout(char* msg, size_t cap) {
   errno = 0;
   const bool flushed = std::fflush(stdout) == 0;
-  const int e = errno;
+  const int e = g_stdout_err ? g_stdout_err : errno;
   if (flushed && !std::ferror(stdout)) return true;
   std::snprintf(msg, cap, "cannot write standard output: %s", std::strerror(e ? e : EIO));
   return false;

@@ -7,7 +7,9 @@
 // so the final rename is atomic) and renamed to its name by commit() only
 // when every byte was written, flushed and closed; otherwise (a failed
 // write, discard(), or the object destroyed uncommitted) the temporary file
-// is removed and an existing file of that name is left as it was. A path
+// is removed and an existing file of that name is left as it was (also when
+// the process ends through exit() with the output uncommitted: an atexit
+// handler removes it). A path
 // that exists and is not a regular file (a device such as /dev/full, a pipe)
 // is written in place; "-" is standard output. open() creates the temporary
 // file, so an unwritable path (missing directory, no permission) is refused
@@ -65,6 +67,11 @@ class OutputFile {
   bool is_stdout_ = false;
   bool done_ = false;
 };
+
+// Call first in main: standard output becomes a stream over fd 1 that
+// keeps its first OS error, so checkStdout names the cause ("No space left
+// on device") even when the failed write was an earlier, implicit flush.
+void captureStdoutErrors();
 
 // fflush(stdout) and its error state: false (and "cannot write standard
 // output: <strerror>" in msg) when any write to stdout failed.

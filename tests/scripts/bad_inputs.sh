@@ -16,7 +16,7 @@ trap 'rm -rf "$tmp"' EXIT
 fail=0
 check() { # check <label> <want rc> <stderr regex>  (uses $rc and $tmp/err)
   if [ "$rc" -ne "$2" ]; then echo "FAIL: $1: exit $rc, want $2: $(head -c 300 "$tmp/err")"; fail=1; return; fi
-  grep -Eq -- "$3" "$tmp/err" || { echo "FAIL: $1: stderr does not match /$3/: $(head -c 300 "$tmp/err")"; fail=1; }
+  [ -z "$3" ] || grep -Eq -- "$3" "$tmp/err" || { echo "FAIL: $1: stderr does not match /$3/: $(head -c 300 "$tmp/err")"; fail=1; }
 }
 
 mkdir "$tmp/dir"

@@ -24,7 +24,7 @@ expect() {
   if { [ "$want" = nz ] && [ $rc -eq 0 ]; } || { [ "$want" != nz ] && [ $rc -ne "$want" ]; }; then
     echo "FAIL: $label: exit $rc, want $want; stderr: $(tail -c 300 "$tmp/err")"; fail=1; return
   fi
-  grep -Eq -- "$re" "$tmp/err" || { echo "FAIL: $label: stderr does not match /$re/: $(tail -c 300 "$tmp/err")"; fail=1; }
+  [ -z "$re" ] || grep -Eq -- "$re" "$tmp/err" || { echo "FAIL: $label: stderr does not match /$re/: $(tail -c 300 "$tmp/err")"; fail=1; }
 }
 # small <KiB> command...: the command with files limited to KiB (EFBIG beyond).
 small() { local k=$1; shift; ( trap '' XFSZ; ulimit -f "$k"; exec "$@" ); }

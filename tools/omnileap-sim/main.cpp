@@ -92,7 +92,7 @@ const Dir kEight[8] = {{"front", 0},        {"back", 180},        {"left", 90}, 
 // The rule omnileap-fw's --program applies too (jump::validateJumpCommand).
 void checkReach(const char* opt, double deg, double dist, double yaw_deg) {
   char why[jump::kJumpCheckCap];
-  if (!jump::validateJumpCommand({deg * M_PI / 180.0, dist, yaw_deg * M_PI / 180.0}, why, sizeof why))
+  if (!jump::validateJumpCommand({deg * (M_PI / 180.0), dist, yaw_deg * (M_PI / 180.0)}, why, sizeof why))
     die(std::string(opt) + ": " + why);
 }
 
@@ -112,6 +112,7 @@ std::string dirOf(const std::string& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  platform::captureStdoutErrors();
   std::string mode, seq, json, csv = "build/sim/omnileap-sim.csv", plots = "build/sim";
   bool no_plots = false, quiet = false, csv_given = false;
   double jdir = 0, jdist = 0, jyaw = 0, seq_dist = 0.15;
@@ -174,7 +175,7 @@ int main(int argc, char** argv) {
     NamedResult n;
     n.direction = name;
     n.direction_deg = deg;
-    n.r.command = {deg * M_PI / 180, dist, yaw_deg * M_PI / 180};
+    n.r.command = {deg * (M_PI / 180), dist, yaw_deg * (M_PI / 180)};
     plan.push_back(n);
   };
   if (mode == "jump") {

@@ -136,4 +136,7 @@ int run(int argc, char** argv) {
 
 // Standard output checked at the end: a result that could not be written is
 // exit 2 with the OS error, never 0.
-int main(int argc, char** argv) { return omnileap::platform::finishStdout("qp-solve", run(argc, argv), 2); }
+int main(int argc, char** argv) {
+  omnileap::platform::captureStdoutErrors();
+  return omnileap::platform::finishStdout("qp-solve", run(argc, argv), 2);
+}
