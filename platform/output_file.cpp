@@ -60,9 +60,25 @@ ssize_t stdoutWrite(void*, const char* buf, size_t n) {
   return ssize_t(n);
 }
 
+const char* g_prog = nullptr;
+bool g_stdout_reported = false;
+
+// The last atexit handler to run (registered first, in main): every exit
+// path (a --help that returns 0, exit() after a message) has its standard
+// output checked; a failure is reported and the status made 1.
+void checkStdoutAtExit() {
+  if (g_stdout_reported) return;
+  char msg[160];
+  if (checkStdout(msg, sizeof msg)) return;
+  std::fprintf(stderr, "%s: %s\n", g_prog ? g_prog : "?", msg);
+  ::_exit(1);
+}
+
 }  // namespace
 
-void captureStdoutErrors() {
+void captureStdoutErrors(const char* prog) {
+  g_prog = prog;
+  std::atexit(&checkStdoutAtExit);
   cookie_io_functions_t io{};
   io.write = &stdoutWrite;
   std::FILE* f = ::fopencookie(nullptr, "w", io);
@@ -225,6 +241,7 @@ bool checkStdout(char* msg, size_t cap) {
 
 int finishStdout(const char* prog, int rc, int failed_status) {
   char msg[160];
+  g_stdout_reported = true;  // this is the report: none again at exit
   if (checkStdout(msg, sizeof msg)) return rc;
   std::fprintf(stderr, "%s: %s\n", prog, msg);
   return rc != 0 ? rc : failed_status;

@@ -71,7 +71,11 @@ class OutputFile {
 // Call first in main: standard output becomes a stream over fd 1 that
 // keeps its first OS error, so checkStdout names the cause ("No space left
 // on device") even when the failed write was an earlier, implicit flush.
-void captureStdoutErrors();
+// Also registers a check at exit for the paths that never reach
+// finishStdout (--help, exit() after a usage message): a failed standard
+// output is reported as "<prog>: cannot write standard output: ..." and
+// the exit status becomes 1.
+void captureStdoutErrors(const char* prog);
 
 // fflush(stdout) and its error state: false (and "cannot write standard
 // output: <strerror>" in msg) when any write to stdout failed.

@@ -29,7 +29,7 @@ void onSignal(int) { g_stop.store(true); }
 }  // namespace
 
 int main(int argc, char** argv) {
-  platform::captureStdoutErrors();
+  platform::captureStdoutErrors("omnileap-fw");
   const fwrt::Cli cli("omnileap-fw", argc, argv);
   const fwmain::RobotOptions o = fwmain::parseRobotArgs(cli);
   const fwrt::RunOptions& ro = o.run;

@@ -5,7 +5,8 @@
 # not a bad_alloc abort); canlog given a binary file (refused at the line of
 # the first non-text byte, nothing copied), a file with no frame line, and
 # timestamps that go back (a warning, with the line). omnileap-sim's JSON
-# is valid JSON (no nan).
+# is valid JSON (no nan). omnileap-fw-sim --timing with more ticks than
+# the memory holds is a message.
 set -u
 B=${OMNILEAP_BIN:-build/bin}
 for t in qp-solve canlog omnileap-sim; do
@@ -54,6 +55,13 @@ if command -v python3 >/dev/null; then
     { echo "FAIL: omnileap-sim JSON is not valid JSON"; fail=1; }
 fi
 grep -qi nan "$tmp/s.json" && { echo "FAIL: nan in the JSON"; fail=1; }
+
+# omnileap-fw-sim --timing reserves its samples before the run: too many
+# for a 1 GB address space is a message and exit 1, not a bad_alloc abort.
+if [ -x "$B/omnileap-fw-sim" ]; then
+  ( ulimit -v 1048576; exec "$B/omnileap-fw-sim" --timing 100000000 --no-rt ) >"$tmp/out" 2>"$tmp/err"; rc=$?
+  check "fw-sim --timing 1e8 under 1 GB" 1 "omnileap-fw-sim: --timing 100000000: cannot reserve 9600 MB for the per-tick samples"
+fi
 
 [ $fail -eq 0 ] && echo "bad_inputs: every bad input refused with a message"
 exit $fail

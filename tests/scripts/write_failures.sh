@@ -9,7 +9,7 @@
 # the run.
 set -u
 B=${OMNILEAP_BIN:-build/bin}
-for t in omnileap-sim omnileap-fw-sim omnileap-robot-emu qp-solve qp-gen canlog; do
+for t in omnileap-sim omnileap-fw-sim omnileap-fw omnileap-robot-emu qp-solve qp-gen canlog; do
   [ -x "$B/$t" ] || { echo "write_failures: $B/$t not built"; exit 1; }
 done
 [ -w /dev/full ] || { echo "skipped: no writable /dev/full"; exit 77; }
@@ -75,6 +75,11 @@ expect 1 "cannot write $tmp/plain/t.json: Not a directory" "fw-sim --json under 
 grep -q "stage" "$tmp/out" && { echo "FAIL: fw-sim measured before refusing the JSON path"; fail=1; }
 expect 1 "omnileap-fw-sim: cannot write standard output: No space left on device" "fw-sim > /dev/full" -- to_full "$B/omnileap-fw-sim" --sim --fast --no-rt --ticks 200
 expect 1 "omnileap-robot-emu: cannot write standard output: No space left on device" "robot-emu > /dev/full" -- to_full "$B/omnileap-robot-emu" --slcan-pty --ticks 5 --quiet
+
+# --help on /dev/full: every binary, the robot binary too (checked at exit).
+for t in omnileap-sim omnileap-fw-sim omnileap-fw omnileap-robot-emu qp-solve qp-gen canlog; do
+  expect nz "$t: cannot write standard output: No space left on device" "$t --help > /dev/full" -- to_full "$B/$t" --help
+done
 
 [ $fail -eq 0 ] && echo "write_failures: every failed write reported with the path and the OS error, exit non-zero"
 exit $fail

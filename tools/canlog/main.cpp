@@ -103,6 +103,6 @@ int run(int argc, char** argv) {
 // Standard output is checked at the end: output that could not be written
 // (a full disk, /dev/full, a closed pipe) is exit 2 with the OS error.
 int main(int argc, char** argv) {
-  omnileap::platform::captureStdoutErrors();
+  omnileap::platform::captureStdoutErrors("canlog");
   return omnileap::platform::finishStdout("canlog", run(argc, argv), 2);
 }

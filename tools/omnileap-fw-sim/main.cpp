@@ -32,7 +32,7 @@ const char* const kSimNames[fw::kLogBusNames] = {"sim0", "sim1", "sim2", "sim3",
 }  // namespace
 
 int main(int argc, char** argv) {
-  platform::captureStdoutErrors();
+  platform::captureStdoutErrors("omnileap-fw-sim");
   const fwrt::Cli cli("omnileap-fw-sim", argc, argv);
   const SimOptions o = parseSimArgs(cli);
   const fwrt::RunOptions& ro = o.run;

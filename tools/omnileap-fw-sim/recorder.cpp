@@ -1,5 +1,10 @@
 #include "recorder.hpp"
 
+#include <cstdio>
+#include <cstdlib>
+#include <iterator>
+#include <new>
+
 #include "firmware/runtime/describe.hpp"
 #include "platform/realtime.hpp"
 
@@ -39,11 +44,20 @@ uint64_t Recorder::setUp(const SimOptions& o, const fw::JumpProgram& program, fw
 }
 
 void Recorder::reserve(size_t n) {
-  for (auto& v : stage) v.reserve(n);
-  tick.reserve(n);
-  jitter.reserve(n);
-  model.reserve(n);
-  probe.reserve(n);
+  // All samples are reserved before the run (no allocation while it
+  // measures); a count too large for this machine is a message, not an abort.
+  try {
+    for (auto& v : stage) v.reserve(n);
+    tick.reserve(n);
+    jitter.reserve(n);
+    model.reserve(n);
+    probe.reserve(n);
+  } catch (const std::bad_alloc&) {
+    const double mb = double(n) * double(sizeof(int64_t)) * double(std::size(stage) + 4) / 1e6;
+    std::fprintf(stderr, "omnileap-fw-sim: --timing %zu: cannot reserve %.0f MB for the per-tick samples; use fewer ticks\n",
+                 n, mb);
+    std::exit(1);
+  }
 }
 
 void Recorder::hook(void* p) {

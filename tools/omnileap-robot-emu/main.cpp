@@ -97,7 +97,7 @@ void waitForFrames(const std::vector<std::unique_ptr<can::SocketCanBus>>& socket
 static_assert(fwrt::NameList::kMax >= hil::kEmuBuses, "--can names one interface per emulated bus");
 
 int main(int argc, char** argv) {
-  platform::captureStdoutErrors();
+  platform::captureStdoutErrors("omnileap-robot-emu");
   const fwrt::Cli args("omnileap-robot-emu", argc, argv);
   fwrt::NameList ifs;
   bool slcan = false, quiet = false, lockstep = false;

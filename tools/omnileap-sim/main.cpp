@@ -1,7 +1,10 @@
 // omnileap-sim: omnidirectional jumps of the controller on the built-in model.
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,11 +13,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
-
-#include <cerrno>
-#include <cfloat>
 
 #include "firmware/runtime/cli.hpp"
 #include "hil/closed_loop/jump_trial.hpp"
@@ -112,7 +110,7 @@ std::string dirOf(const std::string& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  platform::captureStdoutErrors();
+  platform::captureStdoutErrors("omnileap-sim");
   std::string mode, seq, json, csv = "build/sim/omnileap-sim.csv", plots = "build/sim";
   bool no_plots = false, quiet = false, csv_given = false;
   double jdir = 0, jdist = 0, jyaw = 0, seq_dist = 0.15;

@@ -73,7 +73,7 @@ void openOut(const omnileap::fwrt::Cli& args, omnileap::platform::OutputFile& ou
 }  // namespace
 
 int main(int argc, char** argv) {
-  omnileap::platform::captureStdoutErrors();
+  omnileap::platform::captureStdoutErrors("qp-gen");
   const omnileap::fwrt::Cli args("qp-gen", argc, argv);
   long count = 10000;
   unsigned long long seed = 20240601;

@@ -137,6 +137,6 @@ int run(int argc, char** argv) {
 // Standard output checked at the end: a result that could not be written is
 // exit 2 with the OS error, never 0.
 int main(int argc, char** argv) {
-  omnileap::platform::captureStdoutErrors();
+  omnileap::platform::captureStdoutErrors("qp-solve");
   return omnileap::platform::finishStdout("qp-solve", run(argc, argv), 2);
 }
