@@ -7,7 +7,7 @@
 #   expected-rc | message regex (grep -E) | binary | arguments (one per field, ';'-separated)
 set -u
 B=${OMNILEAP_BIN:-build/bin}
-for t in omnileap-sim omnileap-fw-sim omnileap-fw omnileap-robot-emu qp-solve qp-gen canlog; do
+for t in omnileap-sim omnileap-fw-sim omnileap-fw omnileap-robot-emu qp-solve qp-gen canlog capi-example; do
   [ -x "$B/$t" ] || { echo "bad_options: $B/$t not built"; exit 1; }
 done
 tmp=$(mktemp -d)
@@ -59,6 +59,9 @@ table=$(cat <<T
 2|--count takes a whole number from 0 to 100000000, not '-1'|qp-gen|--count;-1;--out;$tmp/q.txt
 2|--seed takes a whole number.*not '1.5'|qp-gen|--seed;1.5;--out;$tmp/q.txt
 2|--count is empty|qp-gen|--count;;--out;$tmp/q.txt
+2|DIR_DEG takes a finite number from -360 to 360, not '1e308'|capi-example|1e308;0.1
+2|DIST_M takes a finite number from 0 to 10, not 'nan'|capi-example|0;nan
+2|DIST_M takes a finite number.*not '0.1abc'|capi-example|0;0.1abc
 2|--bus can0=9: expected IF=N with N in 0..3|canlog|decode;--bus;can0=9;$tmp/ok.log
 2|--bus can0=1.5: expected IF=N|canlog|decode;--bus;can0=1.5;$tmp/ok.log
 2|--bus can0=: expected IF=N|canlog|decode;--bus;can0=;$tmp/ok.log

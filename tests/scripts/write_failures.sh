@@ -9,7 +9,7 @@
 # the run.
 set -u
 B=${OMNILEAP_BIN:-build/bin}
-for t in omnileap-sim omnileap-fw-sim omnileap-fw omnileap-robot-emu qp-solve qp-gen canlog; do
+for t in omnileap-sim omnileap-fw-sim omnileap-fw omnileap-robot-emu qp-solve qp-gen canlog capi-example; do
   [ -x "$B/$t" ] || { echo "write_failures: $B/$t not built"; exit 1; }
 done
 [ -w /dev/full ] || { echo "skipped: no writable /dev/full"; exit 77; }
@@ -76,8 +76,10 @@ grep -q "stage" "$tmp/out" && { echo "FAIL: fw-sim measured before refusing the 
 expect 1 "omnileap-fw-sim: cannot write standard output: No space left on device" "fw-sim > /dev/full" -- to_full "$B/omnileap-fw-sim" --sim --fast --no-rt --ticks 200
 expect 1 "omnileap-robot-emu: cannot write standard output: No space left on device" "robot-emu > /dev/full" -- to_full "$B/omnileap-robot-emu" --slcan-pty --ticks 5 --quiet
 
+expect 1 "capi-example: cannot write standard output: No space left on device" "capi-example > /dev/full" -- to_full "$B/capi-example" 0 0.1
+
 # --help on /dev/full: every binary, the robot binary too (checked at exit).
-for t in omnileap-sim omnileap-fw-sim omnileap-fw omnileap-robot-emu qp-solve qp-gen canlog; do
+for t in omnileap-sim omnileap-fw-sim omnileap-fw omnileap-robot-emu qp-solve qp-gen canlog capi-example; do
   expect nz "$t: cannot write standard output: No space left on device" "$t --help > /dev/full" -- to_full "$B/$t" --help
 done
 

@@ -9,6 +9,8 @@
 
 #include "control/capi/omnileap_c.h"
 #include "hil/sim/robot_simulator.hpp"
+#include "platform/output_file.hpp"
+#include "platform/parse_number.hpp"
 
 namespace {
 // The storage the controller lives in: static, no heap.
@@ -33,6 +35,7 @@ void toC(const omnileap::SensorData& s, omnileap_sensors& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  omnileap::platform::captureStdoutErrors("capi-example");
   double distance = 0.15, direction_deg = 0.0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
@@ -51,8 +54,20 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (argc == 3) {
-    direction_deg = std::atof(argv[1]);
-    distance = std::atof(argv[2]);
+    // The one strict number parser: the whole value, finite, in range.
+    char m[omnileap::platform::kNumMessageCap];
+    const auto e1 = omnileap::platform::parseReal(argv[1], -360.0, 360.0, direction_deg);
+    if (e1 != omnileap::platform::NumError::kOk) {
+      std::fprintf(stderr, "capi-example: %s (try --help)\n",
+                   omnileap::platform::realMessage(m, sizeof m, "DIR_DEG", argv[1], -360.0, 360.0, e1));
+      return 2;
+    }
+    const auto e2 = omnileap::platform::parseReal(argv[2], 0.0, 10.0, distance);
+    if (e2 != omnileap::platform::NumError::kOk) {
+      std::fprintf(stderr, "capi-example: %s (try --help)\n",
+                   omnileap::platform::realMessage(m, sizeof m, "DIST_M", argv[2], 0.0, 10.0, e2));
+      return 2;
+    }
   }
   if (omnileap_storage_size() > sizeof g_storage) {
     std::fprintf(stderr, "storage too small: need %zu\n", omnileap_storage_size());
@@ -90,5 +105,5 @@ int main(int argc, char** argv) {
               st.jumps_landed, truth.position.x(), truth.position.y(), truth.position.z(), st.p_est[0], st.p_est[1],
               st.p_est[2], omnileap_phase_name(st.phase));
   const bool ok = st.jumps_landed == 1 && st.phase == OMNILEAP_PHASE_STAND && !sim.contacts().body_contact_since_reset;
-  return ok ? 0 : 1;
+  return omnileap::platform::finishStdout("capi-example", ok ? 0 : 1);
 }
