@@ -224,7 +224,7 @@ FORCE:
 # (of their own build mode) instead of the module libraries, so a test proves
 # the archive is complete.
 CONTROL_MODULES := $(filter control/%,$(MODULES))
-CLIB_PROGRAMS := tools/capi-example
+CLIB_PROGRAMS := tools/capi-example tools/omnileap-mujoco
 OMNILEAP_LIB := $(B)/lib/libomnileap.a
 CHECK_OMNILEAP_LIB := $(TESTBIN)/lib/libomnileap.a
 clib_of = $(if $(filter check,$(1)),$(CHECK_OMNILEAP_LIB),$(OMNILEAP_LIB))
@@ -243,12 +243,14 @@ program_libs = $(if $(filter $(1),$(CLIB_PROGRAMS)),$(call clib_of,$(2)) \
 # ------------------------------------------------------------ programs ----
 # A test group whose sources define main() links gtest without gtest_main.
 defines_main = $(shell grep -l '^int main' $(1)/*.cpp 2>/dev/null)
-# $(1) program dir, $(2) mode, $(3) output file, $(4) stamp, $(5) extra link flags
+# $(1) program dir, $(2) mode, $(3) output file, $(4) stamp, $(5) extra link flags.
+# LDLIBS_<program dir> (set in a rules.mk, read when the recipe runs): system
+# libraries only that program links, e.g. LDLIBS_tools/omnileap-mujoco := -lmujoco.
 define PROGRAM_RULES
 $(3): $(call objs_of,$(1),$(2)) $(call program_libs,$(1),$(2)) $(4)
 	@mkdir -p $$(@D)
 	@$(if $(Q),echo "  LD   $$@")
-	$(Q)$(CXX) $(MODE_FLAGS_$(2)) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(5) $(LDLIBS_COMMON)
+	$(Q)$(CXX) $(MODE_FLAGS_$(2)) -o $$@ $$(filter %.o,$$^) -Wl,--start-group $$(filter %.a,$$^) -Wl,--end-group $(5) $$(LDLIBS_$(1)) $(LDLIBS_COMMON)
 endef
 TOOLS := $(foreach d,$(TOOL_DIRS),$(BIN)/$(notdir $(d)))
 TEST_TOOLS := $(foreach d,$(TOOL_DIRS),$(TESTBIN)/bin/$(notdir $(d)))

@@ -50,6 +50,14 @@ int omnileap_jump(omnileap_controller* c, double direction_rad, double distance_
   return c->ctrl.command({direction_rad, distance_m, yaw_rad}) ? 1 : 0;
 }
 
+double omnileap_reach(double direction_rad) {
+  return jump::mapJumpCommand({direction_rad, 0.0, 0.0}).reach_m;
+}
+
+double omnileap_max_yaw(double direction_rad) {
+  return jump::mapJumpCommand({direction_rad, 0.0, 0.0}).max_yaw;
+}
+
 int omnileap_tick(omnileap_controller* c, const omnileap_sensors* s, omnileap_command* out) {
   if (!c || !s || !out) return OMNILEAP_PHASE_SAFE;
   ActuatorCommand cmd;

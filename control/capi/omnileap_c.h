@@ -81,6 +81,15 @@ void omnileap_reset(omnileap_controller* c, const omnileap_sensors* s, double x,
 /* A jump: direction (rad, 0 = forward, body frame), distance (m), yaw (rad).
  * Returns 1 when accepted (only while standing), 0 otherwise. */
 int omnileap_jump(omnileap_controller* c, double direction_rad, double distance_m, double yaw_rad);
+/* The furthest landing distance (m) the controller accepts in a direction
+ * (rad, body frame), and the largest |yaw| (rad): the exact values its
+ * command mapping clamps against, so a command of exactly
+ * omnileap_reach(direction) is not clamped (status.command_clamped stays 0).
+ * Reach = push + take-off speed x (flight time + settling), each along the
+ * direction within Table I's box; mini_cheetah: 0.234 m forward/back,
+ * 0.136 m left/right, 0.192 m on the 45 deg diagonals. */
+double omnileap_reach(double direction_rad);
+double omnileap_max_yaw(double direction_rad);
 /* One 1 ms tick: sensors in, actuator command out. Returns the phase. */
 int omnileap_tick(omnileap_controller* c, const omnileap_sensors* s, omnileap_command* out);
 void omnileap_get_status(const omnileap_controller* c, omnileap_status* out);

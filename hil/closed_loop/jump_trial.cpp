@@ -115,10 +115,14 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
     r.peak_commanded_torque = std::max(r.peak_commanded_torque, r.peak_abs_tau_cmd[j]);
   }
   if (!std::isfinite(r.min_friction_margin)) r.min_friction_margin = 0.0;
-  r.success = r.touched_down && !r.went_safe && !r.diverged && !r.timed_out && !r.body_contact &&
-              r.max_abs_roll_deg < p.max_tilt_deg && r.max_abs_pitch_deg < p.max_tilt_deg &&
-              r.end_speed < p.still_speed && r.end_rate < p.still_rate;
+  r.success = jumpSucceeded(r, p);
   return r;
+}
+
+bool jumpSucceeded(const JumpResult& r, const JumpTrialParams& p) {
+  return r.touched_down && !r.went_safe && !r.diverged && !r.timed_out && !r.body_contact &&
+         r.max_abs_roll_deg < p.max_tilt_deg && r.max_abs_pitch_deg < p.max_tilt_deg &&
+         r.end_speed < p.still_speed && r.end_rate < p.still_rate;
 }
 
 }  // namespace omnileap::hil

@@ -64,4 +64,8 @@ struct JumpResult {
 
 JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const JumpTrialParams& p = JumpTrialParams{});
 
+// The success criteria above, on a result whose measurements are filled in
+// (also by the scoring of other plants, e.g. tools/omnileap-mujoco).
+bool jumpSucceeded(const JumpResult& r, const JumpTrialParams& p = JumpTrialParams{});
+
 }  // namespace omnileap::hil

@@ -12,11 +12,14 @@
 #include <vector>
 
 #include "hil/closed_loop/jump_trial.hpp"
+#include "jump_plan.hpp"
 #include "jump_report.hpp"
 #include "plots.hpp"
 #include "tick_log.hpp"
 
 using namespace omnileap;
+using simtool::Dir;
+using simtool::kEight;
 using simtool::NamedResult;
 
 namespace {
@@ -67,28 +70,9 @@ double number(const char* s, const char* what) {
   return v;
 }
 
-struct Dir {
-  const char* name;
-  double deg;
-};
-const Dir kEight[8] = {{"front", 0},        {"back", 180},        {"left", 90},       {"right", -90},
-                       {"front-left", 45},  {"front-right", -45}, {"rear-left", 135}, {"rear-right", -135}};
-
 void checkReach(double deg, double dist, double yaw_deg) {
-  const double reach = jump::reachAlong(deg * M_PI / 180.0, config::kJump.takeoff_vz);
-  if (dist < 0) die("distance must be >= 0");
-  if (dist > reach + 1e-12) {
-    char b[200];
-    std::snprintf(b, sizeof b, "%.3f m at %.1f deg is beyond Table I's reach in that direction (%.3f m)", dist, deg,
-                  reach);
-    die(b);
-  }
-  const jump::TakeoffTarget t = jump::mapJumpCommand({deg * M_PI / 180, 0.0, 0.0});
-  if (std::abs(yaw_deg) * M_PI / 180 > t.max_yaw + 1e-12) {
-    char b[200];
-    std::snprintf(b, sizeof b, "yaw %.1f deg is beyond the reachable %.1f deg", yaw_deg, t.max_yaw * 180 / M_PI);
-    die(b);
-  }
+  const std::string e = simtool::reachError(deg, dist, yaw_deg);
+  if (!e.empty()) die(e);
 }
 
 void mkdirs(const std::string& path) {
