@@ -40,6 +40,7 @@ modes:
                                       prints success rate and error statistics
 
 options:
+  --friction MU   ground friction coefficient, 0.05..2 (default 0.6)
   --json FILE     write one JSON object per jump (array)
   --csv FILE      1 kHz log (default build/sim/omnileap-sim.csv; sweeps: none)
   --plots DIR     PNG plots with gnuplot (default build/sim); --no-plots to skip
@@ -96,6 +97,7 @@ int main(int argc, char** argv) {
   double jdir = 0, jdist = 0, jyaw = 0, seq_dist = 0.15;
   int count = 5, sweep_n = 0;
   unsigned seed = 1;
+  hil::SimConfig sim_cfg;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&](const char* what) -> const char* {
@@ -128,6 +130,9 @@ int main(int argc, char** argv) {
       sweep_n = int(c);
     } else if (a == "--seed") {
       seed = unsigned(number(next("S"), "seed"));
+    } else if (a == "--friction") {
+      sim_cfg.mu = number(next("MU"), "friction");
+      if (!(sim_cfg.mu >= 0.05 && sim_cfg.mu <= 2.0)) die("--friction takes 0.05..2");
     } else if (a == "--json") {
       json = next("FILE");
     } else if (a == "--csv") {
@@ -179,7 +184,7 @@ int main(int argc, char** argv) {
   // One closed loop for the whole run: the eight directions are each jumped
   // from a fresh standing start; consecutive jumps and sweeps go on without reset
   // unless a jump failed.
-  static hil::ClosedLoop loop;
+  static hil::ClosedLoop loop(sim_cfg);
   simtool::CsvTickLog log;
   const bool want_csv = mode != "sweep" || csv_given;
   if (want_csv) {
