@@ -21,6 +21,39 @@
  *  - Command per joint, as the Mini Cheetah motor controller runs it:
  *    tau = kp (q_ref - q) + kd (qd_ref - qd) + tau_ff, with tau_ff clamped to
  *    the configured joint torque limit and never NaN.
+ *
+ * What the controller assumes of the plant (a simulator must model these,
+ * or knowingly differ; tools/omnileap-mujoco is a plant built to them):
+ *  - Robot: the build's config (linker-free-config/<CONFIG>/): link masses,
+ *    inertias and lengths, rotors (mass on the carrying link, spin inertia x
+ *    gear ratio^2 as joint armature), joint damping and dry friction.
+ *  - Motor law: the command above evaluated by the motor board far faster
+ *    than 1 kHz (every physics step), on the current q and qd, then limited
+ *    to the joint torque limit and by the battery torque-speed curve
+ *    (hil/sim/actuator_model.hpp). Between two ticks the last command holds.
+ *  - Feet: the foot point is the kinematic point knee_link below the knee
+ *    (0.195 m for mini_cheetah), the centre of a foot sphere of the config's
+ *    foot_radius. The controller's kinematics, force Jacobians and leg
+ *    odometry use the foot point and assume it stays still on the ground
+ *    while in stance (a point foot: foot_radius 0 in mini_cheetah). A plant
+ *    with a sphere of radius r rolls that point forward by r x the shank's
+ *    turn during the push; MuJoCo with r = 0.02 m shows what that costs.
+ *  - Ground: flat and horizontal; the controller's world has z = 0 at the
+ *    stance foot points (the sphere centres, foot_radius above the floor);
+ *    friction coefficient >= 0.5 (the force distribution's cone).
+ *  - Stand height: in STAND the body origin is held config stand_height
+ *    (0.27 m for mini_cheetah) above the foot points, i.e. stand_height +
+ *    foot_radius above the ground; the posture (0, -0.8, 1.6) at which
+ *    omnileap_reset is usually called puts it 0.2815 m above them.
+ *  - tau: the measured joint torque is the motor's output (what its current
+ *    sensor reports after the limits), without joint friction.
+ *  - IMU: at the body origin, axes of the body frame. quat_wxyz as above
+ *    (unit, w first); gyro = body angular velocity in the body frame, rad/s;
+ *    accel = specific force a - g in the body frame, m/s^2 (MuJoCo's
+ *    framequat, gyro and accelerometer sensors at a site at the body origin
+ *    are exactly these). Encoders q, qd in the joint convention above.
+ *  - Jump commands are accepted only in STAND; a distance up to
+ *    omnileap_reach(direction) is met without clamping.
  */
 #ifndef OMNILEAP_C_H
 #define OMNILEAP_C_H
@@ -84,10 +117,11 @@ int omnileap_jump(omnileap_controller* c, double direction_rad, double distance_
 /* The furthest landing distance (m) the controller accepts in a direction
  * (rad, body frame), and the largest |yaw| (rad): the exact values its
  * command mapping clamps against, so a command of exactly
- * omnileap_reach(direction) is not clamped (status.command_clamped stays 0).
- * Reach = push + take-off speed x (flight time + settling), each along the
- * direction within Table I's box; mini_cheetah: 0.234 m forward/back,
- * 0.136 m left/right, 0.192 m on the 45 deg diagonals. */
+ * omnileap_reach(direction) is not clamped (status.command_clamped stays 0);
+ * a longer one is clamped to it and flagged. Reach = push + take-off speed x
+ * (flight time + settling), each along the direction within Table I's box;
+ * mini_cheetah: 0.272 m forward/back, 0.165 m left/right, 0.233 m on the
+ * 45 deg diagonals; yaw up to 36.6 deg. */
 double omnileap_reach(double direction_rad);
 double omnileap_max_yaw(double direction_rad);
 /* One 1 ms tick: sensors in, actuator command out. Returns the phase. */

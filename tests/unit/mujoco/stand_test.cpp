@@ -1,6 +1,6 @@
 // The controller, driven through the C interface, stands on the MuJoCo
 // plant: after 1 s in STAND the body is within a few mm of the config's
-// stand height above the foot sphere's contact points, level, still, and
+// stand height (config::kJump.stand_height) above the foot points, level, still, and
 // only the feet touch the floor. Both the config's foot and a 2 cm sphere.
 #include <gtest/gtest.h>
 
@@ -39,7 +39,9 @@ void standFor1s(double foot_radius) {
   }
   ASSERT_FALSE(p.diverged());
   EXPECT_FALSE(body_contact);
-  const double want = standHeightAboveFootPoints() + foot_radius;
+  // STAND holds the body config stand_height above the foot points; the
+  // sphere's centres are the foot points, r above the floor.
+  const double want = config::kJump.stand_height + foot_radius;
   EXPECT_NEAR(p.position().z(), want, 3e-3) << "stand height above the floor";
   EXPECT_LT(p.position().head<2>().norm(), 3e-3);
   const Vec3 rpy = hil::rollPitchYaw(p.orientation().toRotationMatrix());
