@@ -46,8 +46,9 @@ TEST(MjcfModel, ArmatureIsRotorInertiaTimesGearSquared) {
     EXPECT_NEAR(m->dof_frictionloss[m->jnt_dofadr[jid]], config::kRobot.actuator.joint_dry_friction, 1e-15);
   }
   // A knee's armature by hand: 63e-6 kg m^2 x 9.33^2 (mini_cheetah).
-  if (std::string(config::kConfigName) == "mini_cheetah")
+  if (std::string(config::kConfigName) == "mini_cheetah") {
     EXPECT_NEAR(m->dof_armature[m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "FR_knee")]], 63e-6 * 9.33 * 9.33, 1e-15);
+  }
 }
 
 TEST(MjcfModel, FootSphereRadius) {
