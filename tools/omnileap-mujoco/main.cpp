@@ -54,6 +54,8 @@ options:
   --foot-radius M     foot sphere radius, 0.002..0.05 m (default max(config
                       foot_radius, 0.002) = %.3f m): a plant that differs from
                       what the controller assumes
+  --contact-timeconst S  MuJoCo contact softness (solref time constant),
+                      0.001..0.05 s (default 0.005)
   --json FILE         write one JSON object per jump (array)
   --csv FILE          1 kHz log, omnileap-sim's columns (default: none)
   --quiet             no per-jump table
@@ -145,6 +147,8 @@ int main(int argc, char** argv) {
       opt.mu = number(next("MU"), "--friction", 0.05, 2.0);
     } else if (a == "--foot-radius") {
       opt.foot_radius = number(next("M"), "--foot-radius", mjtool::kMinFootRadius, 0.05);
+    } else if (a == "--contact-timeconst") {
+      opt.contact_timeconst = number(next("S"), "--contact-timeconst", 0.001, 0.05);
     } else if (a == "--write-mjcf") {
       mjcf_out = next("FILE");
     } else if (a == "--json") {

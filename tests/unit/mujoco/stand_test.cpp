@@ -43,7 +43,11 @@ void standFor1s(double foot_radius) {
   // sphere's centres are the foot points, r above the floor.
   const double want = config::kJump.stand_height + foot_radius;
   EXPECT_NEAR(p.position().z(), want, 3e-3) << "stand height above the floor";
-  EXPECT_LT(p.position().head<2>().norm(), 3e-3);
+  // STAND centres the body over its feet (in (0, -0.8, 1.6) they are 1 cm
+  // behind the hips, so the body moves back by that much, no further).
+  Vec3 centre = Vec3::Zero();
+  for (int leg = 0; leg < kNumLegs; ++leg) centre += p.footCentreWorld(leg) / kNumLegs;
+  EXPECT_LT((p.position() - centre).head<2>().norm(), 3e-3);
   const Vec3 rpy = hil::rollPitchYaw(p.orientation().toRotationMatrix());
   EXPECT_LT(std::abs(rpy.x()), 0.5 * M_PI / 180);
   EXPECT_LT(std::abs(rpy.y()), 0.5 * M_PI / 180);
