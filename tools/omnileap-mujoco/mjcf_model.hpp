@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "omnileap_config.hpp"
@@ -83,9 +84,13 @@ inline double standHeightAboveFootPoints() {
 
 namespace detail {
 
+// The shortest of %.15g / %.17g that reads back as exactly v (the round-trip
+// test compares masses to 1e-12), without a "-0".
 inline std::string num(double v) {
   char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
+  v += 0.0;
+  std::snprintf(b, sizeof b, "%.15g", v);
+  if (std::strtod(b, nullptr) != v) std::snprintf(b, sizeof b, "%.17g", v);
   return b;
 }
 inline std::string vec(double x, double y, double z) { return num(x) + " " + num(y) + " " + num(z); }
