@@ -17,11 +17,14 @@
 #include "firmware/runtime/cli.hpp"
 #include "hil/closed_loop/jump_trial.hpp"
 #include "platform/output_file.hpp"
+#include "jump_plan.hpp"
 #include "jump_report.hpp"
 #include "plots.hpp"
 #include "tick_log.hpp"
 
 using namespace omnileap;
+using simtool::Dir;
+using simtool::kEight;
 using simtool::NamedResult;
 
 namespace {
@@ -44,6 +47,7 @@ modes:
                                       prints success rate and error statistics
 
 options:
+  --friction MU   ground friction coefficient, 0.05..2 (default 0.6)
   --json FILE     write one JSON object per jump (array)
   --csv FILE      1 kHz log (default build/sim/omnileap-sim.csv; sweeps: none)
   --plots DIR     PNG plots with gnuplot (default build/sim); --no-plots to skip
@@ -80,13 +84,6 @@ exit status: 0 every jump succeeded, 1 at least one jump failed,
   std::exit(2);
 }
 
-struct Dir {
-  const char* name;
-  double deg;
-};
-const Dir kEight[8] = {{"front", 0},        {"back", 180},        {"left", 90},       {"right", -90},
-                       {"front-left", 45},  {"front-right", -45}, {"rear-left", 135}, {"rear-right", -135}};
-
 // The rule omnileap-fw's --program applies too (jump::validateJumpCommand).
 void checkReach(const char* opt, double deg, double dist, double yaw_deg) {
   char why[jump::kJumpCheckCap];
@@ -119,6 +116,7 @@ int main(int argc, char** argv) {
   // Every number through the one strict parser (firmware/runtime/cli.hpp):
   // the whole value, finite, in range, or exit 2 naming the option.
   const fwrt::Cli cli("omnileap-sim", argc, argv);
+  hil::SimConfig sim_cfg;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&](const char* what) -> const char* {
@@ -149,6 +147,8 @@ int main(int argc, char** argv) {
       sweep_n = int(cli.count("--sweep", next("N"), 1, kMaxSweep));
     } else if (a == "--seed") {
       seed = unsigned(cli.count("--seed", next("S"), 0, 4294967295LL));  // mt19937's 32-bit seed
+    } else if (a == "--friction") {
+      sim_cfg.mu = cli.real("--friction", next("MU"), 0.05, 2.0);
     } else if (a == "--json") {
       json = next("FILE");
     } else if (a == "--csv") {
@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
   // One closed loop for the whole run: the eight directions are each jumped
   // from a fresh standing start; consecutive jumps and sweeps go on without reset
   // unless a jump failed.
-  static hil::ClosedLoop loop;
+  static hil::ClosedLoop loop(sim_cfg);
   simtool::CsvTickLog log;
   const bool want_csv = mode != "sweep" || csv_given;
   // Every output is opened (under a temporary name) before the run, so an
