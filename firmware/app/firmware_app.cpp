@@ -53,19 +53,22 @@ void FirmwareApp::restart() {
   sup_ = SafetySupervisor();
   sched_.clearConsecutive();
   mode_ = AppMode::kStartup;
+  failed_tick_ = -1;
+  overrun_stage_ = -1;
   startup_.start();
   stand_since_ = -1.0;
   ++restarts_;
 }
 
-void FirmwareApp::onOverrunSafe(void* self, int /*stage*/) {
+void FirmwareApp::onOverrunSafe(void* self, int stage) {
   auto* a = static_cast<FirmwareApp*>(self);
   if (!a->cfg_.overrun_safe) {
     ++a->overrun_safe_suppressed_;
     return;
   }
   ++a->overrun_safe_;
-  a->sup_.forceSafe(a->tick_);
+  if (!a->sup_.safe()) a->overrun_stage_ = stage;  // the stage of the first cause
+  a->sup_.forceSafe(a->tick_, kFaultOverrun);
 }
 
 void AppStages::canRx(void* self) {
@@ -93,6 +96,7 @@ void FirmwareApp::startupRx() {
     startup_out_ = nullptr;  // the controller commands this tick
   } else if (startup_.failed()) {
     mode_ = AppMode::kFailed;
+    failed_tick_ = tick_;
   }
 }
 

@@ -101,6 +101,10 @@ class FirmwareApp {
   // Times the K-overrun policy forced SAFE, and (overrun_safe = false) times
   // it would have.
   int64_t overrunSafeEntries() const { return overrun_safe_; }
+  // The stage whose overruns forced the safe state first (-1: none).
+  int overrunStage() const { return overrun_stage_; }
+  // Tick the start-up failed (-1: it did not).
+  int64_t failedTick() const { return failed_tick_; }
   int64_t overrunSafeSuppressed() const { return overrun_safe_suppressed_; }
 
  private:
@@ -137,6 +141,8 @@ class FirmwareApp {
   ActuatorCommand cmd_{};      // the controller's command
   const ActuatorCommand* out_ = nullptr;  // what can_tx sends this tick (null: nothing)
   int64_t overrun_safe_ = 0;
+  int overrun_stage_ = -1;
+  int64_t failed_tick_ = -1;
   int64_t overrun_safe_suppressed_ = 0;
   const StartupOutput* startup_out_ = nullptr;  // this tick's start-up output
   int next_ = 0;               // next program entry

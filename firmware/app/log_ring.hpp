@@ -2,6 +2,15 @@
 // candump-format log) and one state row per tick (for the CSV), each through
 // a fixed-capacity lock-free SPSC ring. The loop only ever push()es; a full
 // ring drops the record and counts it, so the loop never waits for the disk.
+// Every loss stays visible where it happened: the next frame that fits
+// carries the number lost just before it (the logger writes a comment line
+// there), and every row carries its tick (the logger marks a jump in it).
+//
+// Sizing: the loop produces 27 frames per tick at 1 kHz (12 commands sent,
+// 12 replies, 3 IMU frames) = 27,000 frames/s, and 1,000 rows/s. The frame
+// ring holds 131,072 frames = 4.9 s of that traffic, the row ring 4,096
+// rows = 4.1 s: a stall of the disk (journal commit, writeback) shorter than
+// 4 s loses nothing. Both are static (~5.3 MB + ~2 MB), never on the heap.
 #pragma once
 
 #include <atomic>
@@ -17,6 +26,7 @@ struct LoggedFrame {
   int64_t t_ns = 0;     // firmware time (monotonic ns) of the receive / send
   int16_t bus = 0;
   char dir = 'R';       // 'R' received, 'T' sent
+  uint32_t lost_before = 0;  // frames the full ring dropped just before this one
   can::CanFrame frame;
 };
 
@@ -32,8 +42,9 @@ struct StateRow {
 };
 
 inline constexpr int kLogBusNames = 5;  // 4 actuator buses + the IMU bus
-inline constexpr size_t kFrameRingCapacity = 1u << 14;  // 16384 frames = ~0.6 s of traffic
-inline constexpr size_t kRowRingCapacity = 1u << 11;    // 2048 rows = 2 s
+inline constexpr size_t kFramesPerTick = 27;               // 12 sent + 12 replies + 3 IMU
+inline constexpr size_t kFrameRingCapacity = 1u << 17;     // 131072 frames = 4.9 s of traffic
+inline constexpr size_t kRowRingCapacity = 1u << 12;       // 4096 rows = 4.1 s
 
 struct LogRings {
   can::SpscQueue<LoggedFrame, kFrameRingCapacity> frames;
@@ -41,12 +52,22 @@ struct LogRings {
   std::atomic<uint64_t> frames_dropped{0};
   std::atomic<uint64_t> rows_dropped{0};
 
-  void pushFrame(const LoggedFrame& f) {
-    if (!frames.push(f)) frames_dropped.fetch_add(1, std::memory_order_relaxed);
+  // Producer (control thread) only.
+  void pushFrame(LoggedFrame f) {
+    f.lost_before = pending_lost_;
+    if (frames.push(f)) {
+      pending_lost_ = 0;
+      return;
+    }
+    if (pending_lost_ < UINT32_MAX) ++pending_lost_;
+    frames_dropped.fetch_add(1, std::memory_order_relaxed);
   }
   void pushRow(const StateRow& r) {
     if (!rows.push(r)) rows_dropped.fetch_add(1, std::memory_order_relaxed);
   }
+
+ private:
+  uint32_t pending_lost_ = 0;  // dropped since the last frame that fit (not yet marked)
 };
 
 }  // namespace omnileap::fw

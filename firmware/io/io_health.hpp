@@ -21,9 +21,14 @@ struct IoHealth {
   int64_t last_imu_tick = -1;            // tick the last complete IMU sample was assembled, -1 never
   ImuSample imu;                         // that sample
   bool bus_off[kIoBuses];                // latched from a bus-off error frame / bus state until a restart
+  // The bus itself is gone: its adapter vanished or hung up (a closed pty,
+  // a USB-CAN adapter unplugged), the interface stopped, or a send said the
+  // network is down. Latched: a vanished device is not reopened.
+  bool bus_lost[kIoBuses];
   IoHealth() {
     for (int64_t& t : last_reply_tick) t = -1;
     for (bool& b : bus_off) b = false;
+    for (bool& b : bus_lost) b = false;
   }
 };
 

@@ -79,9 +79,11 @@ RxReport RobotIo::receive(int64_t tick, double time) {
     can::CanFrame f;
     // Bounded: a babbling bus cannot hold the tick forever.
     for (int n = 0; n < 256 && bus_[b]->receive(f); ++n) handleFrame(b, f, tick, rep);
-    // A bus whose controller says bus-off or stopped is unusable too.
+    // A bus whose controller says bus-off is unusable too; one that says
+    // stopped has lost its device or interface (named as such, not bus-off).
     const can::BusState st = bus_[b]->state();
-    if (st == can::BusState::kBusOff || st == can::BusState::kStopped) health_.bus_off[b] = true;
+    if (st == can::BusState::kBusOff) health_.bus_off[b] = true;
+    if (st == can::BusState::kStopped) health_.bus_lost[b] = true;
   }
   return rep;
 }
@@ -98,6 +100,7 @@ void RobotIo::account(int bus, can::Status s, TxReport& rep) {
     ++c.tx_failed;
     ++rep.failed;
     if (s == can::Status::kBusOff) health_.bus_off[bus] = true;
+    if (s == can::Status::kNetDown || s == can::Status::kNoDevice) health_.bus_lost[bus] = true;
   }
 }
 

@@ -71,6 +71,11 @@ class RobotIo {
   int64_t lastReplyTick(int joint) const { return health_.last_reply_tick[joint]; }
   int64_t lastImuTick() const { return health_.last_imu_tick; }
   bool busOff(int bus) const { return health_.bus_off[bus]; }
+  bool busLost(int bus) const { return health_.bus_lost[bus]; }
+  // The bus's own text of its last failure ("" when none or no bus) and its
+  // counters (malformed input, io errors): what the messages quote.
+  const char* busError(int bus) const { return bus_[bus] ? bus_[bus]->lastError() : ""; }
+  const can::BusCounters* busCounters(int bus) const { return bus_[bus] ? &bus_[bus]->counters() : nullptr; }
   const BusIoCounters& counters(int bus) const { return counters_[bus]; }
   const imu::ImuAssembler& imuAssembler() const { return imu_; }
   const actuator::ActuatorBusMap& busMap() const { return map_; }

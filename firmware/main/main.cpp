@@ -34,16 +34,19 @@ int main(int argc, char** argv) {
 
   fw::JumpProgram program;
   fwrt::loadProgram(cli, ro, program);
-  fwmain::HwBuses hw;
+  // Static: ~7 MB of rings and the application, never on the heap or the stack.
+  static fw::LogRings rings;
+  static fwmain::HwBuses hw;
+  // The logs first: a file that cannot be written is refused before any bus is touched.
+  fwrt::Logger logger(rings, hw.names);
+  if (ro.logging()) fwrt::openLogs(cli, logger, ro.log_can, ro.log_csv);
   fwmain::openHardwareBuses(cli, o, hw);
+  logger.setBusNames(hw.names);
   static fwrt::ClockChoice clocks;
   clocks.choose(ro.tsc, cli.prog());
 
-  // Static: ~1.5 MB of rings and the application, never on the heap or the stack.
-  static fw::LogRings rings;
   const fw::AppConfig cfg = fwrt::appConfig(cli, ro, program, &rings, 0);
-  fwrt::Logger logger(rings, hw.names);
-  if (ro.logging()) fwrt::startLogging(cli, logger, ro.log_can, ro.log_csv, ro.no_rt ? -1 : fwrt::otherCpu(ro.cpu));
+  if (ro.logging()) fwrt::startLoggerThread(cli, logger, ro.no_rt ? -1 : fwrt::otherCpu(ro.cpu));
   static fw::FirmwareApp app(hw.buses, clocks.clock(), cfg);
 
   signal(SIGINT, onSignal);
@@ -56,10 +59,12 @@ int main(int argc, char** argv) {
   if (!fwrt::startControl(run, &control)) cli.fail("cannot start the control thread");
   fwrt::joinControl(control);
   const double wall_s = double(platform::monotonicNs() - t0) * 1e-9;
+  // Bounded: the loop ends within a tick of the signal, the logger within
+  // kStopBudgetMs (0.5 s) even when its reader does not read.
   if (ro.logging()) logger.stop();
 
   const int rc = fwrt::reportOutcome(cli.prog(), app, true);
-  if (ro.logging()) fwrt::printLogCounts(logger, rings);
+  const int log_rc = ro.logging() ? fwrt::reportLogs(cli.prog(), logger, app, ro.log_lossy_ok) : 0;
   fwrt::printRunSummary(cli.prog(), app, run.ran, wall_s, ro.tick_us > 0, ro.no_overrun_safe);
-  return rc;
+  return fwrt::combineExit(rc, log_rc);
 }

@@ -24,7 +24,9 @@ const char* const kUsageTicks = R"(Run length:
   --ticks N               ticks to run (default: until Ctrl-C or SIGTERM)
 )";
 
-const char* const kUsageTail = "Exit status: 0 ok, 1 runtime failure (bus, start-up, safe state), 2 bad usage.\n";
+const char* const kUsageTail =
+    "Exit status: 0 ok, 1 runtime failure (bus, start-up, safe state, a log not written), 2 bad usage,\n"
+    "4 log incomplete (frames or rows lost; not with --log-lossy-ok).\n";
 
 // Options of the host tool: named, so a robot command line copied from a
 // host run says where they went.

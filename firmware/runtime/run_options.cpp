@@ -26,9 +26,17 @@ const char* const kUsageRunLength = R"(  --tick-us N             wall time per t
                           needs a short one
 )";
 
-const char* const kUsageLogging = R"(Logging (written by a non-real-time thread through lock-free rings):
-  --log-can FILE          candump -l format log of every frame sent (T) and received (R)
-  --log-csv FILE          CSV of the firmware state at 1 kHz
+const char* const kUsageLogging = R"(Logging (written by a non-real-time thread through lock-free rings; the loop
+never waits for the disk or a reader):
+  --log-can FILE          candump -l format log of every frame sent (T) and received (R); a
+                          comment line "# lost N frames here ..." marks each gap (canplayer and
+                          canlog skip comment lines)
+  --log-csv FILE          CSV of the firmware state at 1 kHz; column tick, and lost_before =
+                          ticks without a row just before this one
+  --log-lossy-ok          lost frames or rows are counted and reported, but exit 0 (not 4)
+  A file that cannot be created or written is refused before the run (exit 1); a write,
+  flush or close that fails later is reported with the path and exits 1. On Ctrl-C /
+  SIGTERM the logger writes for at most 0.5 s more, then says what it did not write.
 )";
 
 const char* const kUsageRealtime = R"(Real-time (each degrades with a one-line warning when not permitted):
@@ -71,6 +79,8 @@ bool parseRunOption(const Cli& cli, int& i, RunOptions& o) {
     o.log_can = nonEmpty(cli.value(i));
   } else if (is("--log-csv")) {
     o.log_csv = nonEmpty(cli.value(i));
+  } else if (is("--log-lossy-ok")) {
+    o.log_lossy_ok = true;
   } else if (is("--priority")) {
     o.priority = int(cli.count(a, cli.value(i), 0, 99));
   } else if (is("--cpu")) {

@@ -22,6 +22,7 @@ struct RunOptions {
   int startup_hold = -1;  // -1: the config's (the host tool's model: 5)
   const char* log_can = nullptr;
   const char* log_csv = nullptr;
+  bool log_lossy_ok = false;  // a log with lost frames or rows is not an error (exit 0, not 4)
   int priority = -1;  // -1 = default for the mode
   int cpu = 1;        // set from config::kTiming.control_cpu by RunOptions::defaults()
   bool no_rt = false;
@@ -41,7 +42,7 @@ void checkRunOptions(const Cli& cli, const RunOptions& o, bool fast);
 // The usage sections of the shared options, one string each, for --help.
 extern const char* const kUsageProgram;   // --program, --repeat, --dwell
 extern const char* const kUsageRunLength;  // --tick-us, --no-overrun-safe, --startup-hold (not --ticks)
-extern const char* const kUsageLogging;   // --log-can, --log-csv
+extern const char* const kUsageLogging;   // --log-can, --log-csv, --log-lossy-ok
 extern const char* const kUsageRealtime;  // --priority, --cpu, --no-rt, --tsc, --help
 
 // --program into `program` (a usage error naming the jump when it does not

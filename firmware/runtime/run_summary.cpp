@@ -9,21 +9,47 @@ namespace omnileap::fwrt {
 int reportOutcome(const char* prog, const fw::FirmwareApp& app, bool safe_fails) {
   char why[kDescribeCap];
   int rc = 0;
-  if (app.mode() == fw::AppMode::kFailed) {
-    std::fprintf(stderr, "%s: %s\n", prog, startupFailure(app, why, sizeof why));
+  const bool failed = app.mode() == fw::AppMode::kFailed;
+  const bool safe = app.supervisor().safe();
+  // The first cause first; what followed from it is labelled as such.
+  const bool safe_first = safe && (!failed || app.supervisor().safeSinceTick() <= app.failedTick());
+  if (safe && safe_first) std::fprintf(stderr, "%s: safe state: %s\n", prog, describeSafe(app, why, sizeof why));
+  if (failed) {
+    std::fprintf(stderr, "%s: %s%s\n", prog, safe_first ? "then: " : "", startupFailure(app, why, sizeof why));
     rc = 1;
   }
-  if (app.supervisor().safe()) {
-    std::fprintf(stderr, "%s: safe state: %s\n", prog, describeSafe(app, why, sizeof why));
-    if (safe_fails) rc = 1;
-  }
+  if (safe && !safe_first) std::fprintf(stderr, "%s: then: safe state: %s\n", prog, describeSafe(app, why, sizeof why));
+  if (safe && safe_fails) rc = 1;
   return rc;
 }
 
-void printLogCounts(const Logger& logger, const fw::LogRings& rings) {
-  std::printf("logs: %llu frames, %llu rows written; dropped %llu frames, %llu rows (rings full)\n",
-              (unsigned long long)logger.framesWritten(), (unsigned long long)logger.rowsWritten(),
-              (unsigned long long)rings.frames_dropped.load(), (unsigned long long)rings.rows_dropped.load());
+int reportLogs(const char* prog, Logger& logger, const fw::FirmwareApp& app, bool lossy_ok) {
+  using ull = unsigned long long;
+  // Rows never made: the scheduler skipped the optional log stage after an overrun.
+  const int li = app.scheduler().findStage("log");
+  if (li >= 0) logger.setRowsSkipped(app.scheduler().stageWork(li).skipped);
+  const LogCounts c = logger.counts();
+  const uint64_t frames_lost = c.frames_dropped + c.frames_unwritten;
+  const uint64_t rows_lost = c.rows_dropped + c.rows_skipped + c.rows_unwritten;
+  std::printf("logs: %llu frames, %llu rows written; lost %llu frames (%llu ring full, %llu unwritten), "
+              "%llu rows (%llu ring full, %llu log stage skipped, %llu unwritten); %llu frame gaps marked, "
+              "%llu row gaps\n",
+              ull(c.frames_written), ull(c.rows_written), ull(frames_lost), ull(c.frames_dropped),
+              ull(c.frames_unwritten), ull(rows_lost), ull(c.rows_dropped), ull(c.rows_skipped),
+              ull(c.rows_unwritten), ull(c.frame_gaps), ull(c.row_gaps));
+  std::fflush(stdout);
+  int rc = 0;
+  for (const char* e : {logger.canError(), logger.csvError()}) {
+    if (e[0] == '\0') continue;
+    std::fprintf(stderr, "%s: cannot write %s\n", prog, e);
+    rc = 1;
+  }
+  if (c.incomplete()) {
+    std::fprintf(stderr, "%s: log incomplete: %llu frames and %llu rows lost%s\n", prog, ull(frames_lost),
+                 ull(rows_lost), lossy_ok ? " (accepted: --log-lossy-ok)" : "");
+    if (rc == 0 && !lossy_ok) rc = kExitLogIncomplete;
+  }
+  return rc;
 }
 
 void printRunSummary(const char* prog, const fw::FirmwareApp& app, uint64_t ran, double wall_s, bool slowed,

@@ -5,12 +5,16 @@
 namespace omnileap::fw {
 
 const char* faultName(uint32_t bits) {
+  // Causes before their consequences: a lost adapter or a bus-off bus also
+  // times out its motors, an overrunning stage may starve the estimator.
+  if (bits & kFaultAdapterLost) return "adapter lost";
+  if (bits & kFaultBusOff) return "bus-off";
+  if (bits & kFaultOverrun) return "stage overrun";
   if (bits & kFaultMotorTimeout) return "motor reply timeout";
   if (bits & kFaultImuStale) return "IMU stale";
   if (bits & kFaultImuImplausible) return "IMU implausible";
-  if (bits & kFaultBusOff) return "bus-off";
-  if (bits & kFaultControllerSafe) return "controller SAFE";
   if (bits & kFaultBadCommand) return "non-finite command";
+  if (bits & kFaultControllerSafe) return "controller SAFE";
   return "none";
 }
 
@@ -29,14 +33,18 @@ uint32_t SafetySupervisor::faultsAndWhere(const IoHealth& h, bool controller_saf
   joint = -1;
   bus = -1;
   if (controller_safe) f |= kFaultControllerSafe;
-  // Bus-off of any bus carrying a motor or the IMU.
+  // Bus-off or loss of any bus carrying a motor or the IMU (a lost bus named first).
   for (int b = 0; b < kIoBuses; ++b) {
-    if (!h.bus_off[b]) continue;
     const bool used = b < config::kNumCanBuses || b == config::kImuCan.bus;
-    if (used) {
-      f |= kFaultBusOff;
-      if (bus < 0) bus = b;
-    }
+    if (!used || !h.bus_lost[b]) continue;
+    f |= kFaultAdapterLost;
+    if (bus < 0) bus = b;
+  }
+  for (int b = 0; b < kIoBuses; ++b) {
+    const bool used = b < config::kNumCanBuses || b == config::kImuCan.bus;
+    if (!used || !h.bus_off[b]) continue;
+    f |= kFaultBusOff;
+    if (bus < 0) bus = b;
   }
   if (!armed_) return f;
   for (int j = 0; j < kNumJoints; ++j) {

@@ -14,8 +14,14 @@
 //   IMU stale      tick - last_imu_tick > imu_timeout_ticks
 //   IMU implausible  sample non-finite, | |q| - 1 | > max, |gyro|, |accel| > max
 //   bus-off        health.bus_off[b] on a bus in use
-//   controller SAFE  the flag passed in
+//   adapter lost   health.bus_lost[b] on a bus in use (device vanished / hung up)
+//   controller SAFE  the flag passed in (or forceSafe: an operator stop)
 //   bad command    a non-finite field in the controller's command
+//   stage overrun  forceSafe(tick, kFaultOverrun): the scheduler's K-overrun policy
+// The first cause is kept: the bits of the tick that entered SAFE (with
+// the joint or bus they concern) stay until clearSafe(); later faults only
+// add to safeCauses(). faultName() names the most specific bit of a set
+// (adapter lost before the motor timeouts it causes).
 // Detection latency: a fault seen in tick k makes the command of tick k
 // damped; a watchdog therefore fires at the latest threshold + 1 ticks
 // after the last good frame was received, the others in the same tick.
@@ -39,8 +45,12 @@ enum FaultBits : uint32_t {
   kFaultBusOff = 1u << 3,
   kFaultControllerSafe = 1u << 4,
   kFaultBadCommand = 1u << 5,
+  kFaultAdapterLost = 1u << 6,
+  kFaultOverrun = 1u << 7,
 };
-// Name of the lowest set bit ("none" for 0).
+// Name of the most specific set bit ("none" for 0): adapter lost, bus-off,
+// stage overrun, motor reply timeout, IMU stale, IMU implausible,
+// non-finite command, controller SAFE.
 const char* faultName(uint32_t bits);
 
 class SafetySupervisor {
@@ -66,15 +76,16 @@ class SafetySupervisor {
 
   // Leaves SAFE if no fault is present now; false (still SAFE) otherwise.
   bool clearSafe(const IoHealth& h, bool controller_safe);
-  // Enter SAFE on request (operator stop); cause kFaultControllerSafe.
-  void forceSafe(int64_t tick) { latch(kFaultControllerSafe, tick, -1); }
+  // Enter SAFE on request: an operator stop (kFaultControllerSafe) or the
+  // scheduler's overrun policy (kFaultOverrun).
+  void forceSafe(int64_t tick, uint32_t cause = kFaultControllerSafe) { latch(cause, tick, -1); }
 
   bool safe() const { return safe_; }
   uint32_t safeCauses() const { return causes_; }       // every fault bit seen since entering SAFE
   uint32_t firstCause() const { return first_cause_; }  // the bits of the tick that entered SAFE
   int64_t safeSinceTick() const { return safe_tick_; }
   int faultJoint() const { return fault_joint_; }       // first timed-out motor, -1 if none
-  int faultBus() const { return fault_bus_; }           // first bus-off bus, -1 if none
+  int faultBus() const { return fault_bus_; }           // first bus-off or lost bus, -1 if none
   const LimitReport& lastLimitReport() const { return limit_; }
   const config::SafetyParams& params() const { return p_; }
 

@@ -51,6 +51,11 @@ void ActuatorEmulator::handleFrame(int bus, const can::CanFrame& f) {
     return;  // the board still answers (the reply is counted above)
   }
   ++m.counters.commands;
+  if (observer_) {
+    JointCommand abs = c;
+    abs.q_ref += m.zero;
+    observer_(observer_ctx_, j, map_.toJointCommand(j, abs));
+  }
   if (m.motor_mode) m.cmd = c;  // REST mode ignores the command fields
 }
 
@@ -138,28 +143,53 @@ void ActuatorEmulator::step(double dt) {
   if (imu_fault_ != ImuFault::kStopped) sendImu(s);
 }
 
+void ActuatorEmulator::setReplyDelay(int joint, int ticks) {
+  if (joint < 0 || joint >= kNumJoints) return;
+  motor_[joint].delay = ticks < 0 ? 0 : (ticks > kMaxReplyDelayTicks ? kMaxReplyDelayTicks : ticks);
+}
+
+void ActuatorEmulator::sendReply(Motor& m, int bus, const can::CanFrame& f, int n) {
+  for (int k = 0; k < n; ++k) {
+    can::CanFrame out = f;
+    if (corrupt_[bus] > 0) {
+      --corrupt_[bus];
+      out.dlc = 3;
+    }
+    if (can::accepted(bus_[bus]->send(out))) ++m.counters.replies;
+  }
+}
+
 void ActuatorEmulator::sendReplies(const SensorData& s) {
+  constexpr int kSlots = kMaxReplyDelayTicks + 1;
+  const int slot = int(ticks_ % kSlots);
   for (int j = 0; j < kNumJoints; ++j) {
     Motor& m = motor_[j];
     const int n = m.pending_replies;
     m.pending_replies = 0;
     const config::JointCanMap& jm = map_.joint(j);
-    if (!bus_[jm.bus] || bus_off_[jm.bus] || m.drop_replies) continue;
+    if (!bus_[jm.bus] || bus_off_[jm.bus] || m.drop_replies) {
+      for (int& h : m.held_n) h = 0;
+      continue;
+    }
     actuator::MotorReply r;
     r.motor_id = uint8_t(jm.motor_id);
-    r.position = jm.direction * (s.joints.q[j] - jm.offset) * jm.extra_ratio - m.zero;
+    const double q = m.forge ? m.forge_q : s.joints.q[j];
+    r.position = jm.direction * (q - jm.offset) * jm.extra_ratio - m.zero;
     r.velocity = jm.direction * s.joints.qd[j] * jm.extra_ratio;
     r.torque = jm.direction * s.joints.tau[j] / jm.extra_ratio;
     r.has_vbus = cfg_.reply_with_vbus;
     r.vbus = cfg_.vbus;
-    for (int k = 0; k < n; ++k) {
-      can::CanFrame f;
-      actuator::encodeReply(r, map_.protocol(), cfg_.reply_with_vbus, f);
-      if (corrupt_[jm.bus] > 0) {
-        --corrupt_[jm.bus];
-        f.dlc = 3;
-      }
-      if (can::accepted(bus_[jm.bus]->send(f))) ++m.counters.replies;
+    can::CanFrame f;
+    actuator::encodeReply(r, map_.protocol(), cfg_.reply_with_vbus, f);
+    // This tick's replies into the ring; out go those of `delay` ticks ago
+    // (and any older still held, when the delay shrank).
+    m.held[slot] = f;
+    m.held_n[slot] = n;
+    for (int age = kSlots - 1; age >= m.delay; --age) {
+      const int k = int((ticks_ - age) % kSlots + kSlots) % kSlots;
+      if (m.held_n[k] == 0) continue;
+      sendReply(m, jm.bus, m.held[k], m.held_n[k]);
+      m.held_n[k] = 0;
     }
   }
 }

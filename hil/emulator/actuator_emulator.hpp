@@ -67,6 +67,8 @@ struct MotorCounters {
 
 class ActuatorEmulator {
  public:
+  static constexpr int kMaxReplyDelayTicks = 16;
+
   // buses[b]: the model side of bus b (b < 4 motor buses, index
   // kImuCan.bus for the IMU); unused entries may be null. The simulator is
   // owned by the caller and may be reset between runs.
@@ -108,6 +110,14 @@ class ActuatorEmulator {
 
   // Fault injection.
   void setDropReplies(int joint, bool drop) { motor_[joint].drop_replies = drop; }
+  // Replies of `joint` go out `ticks` model ticks late (0..kMaxReplyDelayTicks,
+  // clamped); the replies held when the delay shrinks are sent at once.
+  void setReplyDelay(int joint, int ticks);
+  // Replies of `joint` report position q (joint space, rad) instead of the model's.
+  void setForgedPosition(int joint, bool on, double q = 0.0) {
+    motor_[joint].forge = on;
+    motor_[joint].forge_q = q;
+  }
   // The next n replies on `bus` go out with DLC 3 (unparseable).
   void corruptNextReplies(int bus, int n) { corrupt_[bus] = n; }
   void setImuFault(ImuFault f) { imu_fault_ = f; }
@@ -116,6 +126,14 @@ class ActuatorEmulator {
   // a CAN_ERR_RESTARTED error frame.
   void setBusOff(int bus);
   void clearBusOff(int bus);
+  // Called for every command frame that decodes (any mode), with the
+  // command in joint space: what the firmware asked of joint `joint`
+  // (fault drills count damped and out-of-limit commands with it).
+  using CommandObserver = void (*)(void* ctx, int joint, const JointCommand& joint_cmd);
+  void setCommandObserver(CommandObserver fn, void* ctx) {
+    observer_ = fn;
+    observer_ctx_ = ctx;
+  }
   // Put a raw frame on `bus` towards the firmware (malformed-input tests).
   can::Status injectFrame(int bus, const can::CanFrame& f);
 
@@ -132,12 +150,19 @@ class ActuatorEmulator {
     bool drop_replies = false;
     int64_t enter_tick = -1;
     bool in_set = false;          // has its command frame of the current lockstep set
+    bool forge = false;
+    double forge_q = 0.0;
+    int delay = 0;                // ticks its replies are held
+    // Replies held for the delay: frame and count per tick, ring by tick.
+    can::CanFrame held[kMaxReplyDelayTicks + 1];
+    int held_n[kMaxReplyDelayTicks + 1] = {};
     MotorCounters counters;
   };
 
   void handleFrame(int bus, const can::CanFrame& f);
   bool required(int joint) const;  // counts for a complete command set
   void sendReplies(const SensorData& s);
+  void sendReply(Motor& m, int bus, const can::CanFrame& f, int n);
   void sendImu(const SensorData& s);
 
   RobotSimulator& sim_;
@@ -153,6 +178,8 @@ class ActuatorEmulator {
   int64_t ticks_ = 0;
   uint32_t unknown_frames_ = 0;
   uint32_t malformed_frames_ = 0;
+  CommandObserver observer_ = nullptr;
+  void* observer_ctx_ = nullptr;
 };
 
 }  // namespace omnileap::hil

@@ -14,6 +14,7 @@
 #include "firmware/runtime/control_thread.hpp"
 #include "firmware/runtime/logger.hpp"
 #include "firmware/runtime/run_summary.hpp"
+#include "drill.hpp"
 #include "options.hpp"
 #include "recorder.hpp"
 #include "timing_run.hpp"
@@ -60,6 +61,12 @@ int main(int argc, char** argv) {
   signal(SIGTERM, onSignal);
   Recorder rec;
   const uint64_t ticks = rec.setUp(o, program, app.get(), rig.get(), &clocks.clock(), &g_stop);
+  auto drill = std::make_unique<Drill>();
+  if (o.faults.size() > 0) {
+    drill->faults = o.faults;
+    rig->emu.setCommandObserver(&Drill::onCommand, drill.get());
+    rec.drill = drill.get();
+  }
   auto run = std::make_unique<fwrt::ControlRun>();
   fwrt::configureControl(*run, cli.prog(), ro, *app, clocks.clock(), ticks, paced, &g_stop);
   run->hooks.after_tick = &Recorder::hook;
@@ -76,10 +83,11 @@ int main(int argc, char** argv) {
   if (ro.logging()) logger.stop();
 
   const int rc = fwrt::reportOutcome(cli.prog(), *app, !timing);
-  if (ro.logging()) fwrt::printLogCounts(logger, rings);
+  const int log_rc = ro.logging() ? fwrt::reportLogs(cli.prog(), logger, *app, ro.log_lossy_ok) : 0;
   if (!timing) {
+    if (drill->active()) drill->report(cli.prog(), *app);
     fwrt::printRunSummary(cli.prog(), *app, run->ran, wall_s, ro.tick_us > 0, ro.no_overrun_safe);
-    return rc;
+    return fwrt::combineExit(rc, log_rc);
   }
-  return host.report(*app, *run, clocks.name(), rc);
+  return fwrt::combineExit(host.report(*app, *run, clocks.name(), rc), log_rc);
 }

@@ -29,6 +29,12 @@ const char* const kUsageTicks = R"(Run length:
 
 const char* const kUsageRunNote = "  (--tick-us and --no-overrun-safe: not with --timing; --tick-us not with --fast)\n";
 
+const char* const kUsageFaults = R"(Fault drills (--sim; the model's side of the buses, hil/emulator/fault_spec.hpp):
+  --fault SPEC            inject a fault into the built-in model (up to 8 --fault options);
+                          at the end a line "drill SPEC: fault at tick A; safe state at tick B
+                          (cause); first damped frame at tick C; out-of-limit frames N of M"
+)";
+
 const char* const kUsageTiming = R"(Timing:
   --timing N              run N ticks of the full pipeline with jumps repeated against the
                           built-in model; print per stage budget, min, median, p99, p99.9,
@@ -42,7 +48,8 @@ const char* const kUsageTiming = R"(Timing:
   --json FILE             write the timing report as JSON
 )";
 
-const char* const kUsageTail = R"(Exit status: 0 ok, 1 runtime failure (start-up, safe state), 2 bad usage, 3 over budget.
+const char* const kUsageTail = R"(Exit status: 0 ok, 1 runtime failure (start-up, safe state, a log not written), 2 bad usage,
+3 over budget, 4 log incomplete (frames or rows lost; not with --log-lossy-ok).
 )";
 
 bool is(const char* a, const char* b) { return std::strcmp(a, b) == 0; }
@@ -56,7 +63,7 @@ SimOptions parseSimArgs(const fwrt::Cli& cli) {
     const char* a = cli.arg(i);
     if (is(a, "--help") || is(a, "-h")) {
       for (const char* s : {kUsageHead, fwrt::kUsageProgram, kUsageTicks, fwrt::kUsageRunLength, kUsageRunNote,
-                            fwrt::kUsageLogging, kUsageTiming, fwrt::kUsageRealtime, kUsageTail})
+                            fwrt::kUsageLogging, kUsageFaults, hil::kFaultSpecUsage, kUsageTiming, fwrt::kUsageRealtime, kUsageTail})
         std::fputs(s, stdout);
       std::exit(0);
     } else if (is(a, "--sim")) {
@@ -71,6 +78,11 @@ SimOptions parseSimArgs(const fwrt::Cli& cli) {
       o.stress = true;
     } else if (is(a, "--json")) {
       o.json = cli.value(i);
+    } else if (is(a, "--fault")) {
+      hil::FaultSpec f;
+      char err[320];
+      if (!hil::parseFaultSpec(cli.value(i), f, err, sizeof err)) cli.usageError("%s", err);
+      if (!o.faults.add(f)) cli.usageError("at most %d --fault options", hil::FaultInjector::kMax);
     } else if (fwrt::parseRunOption(cli, i, o.run)) {
     } else if (is(a, "--can") || is(a, "--slcan")) {
       cli.usageError("%s is the robot binary's (omnileap-fw); this tool runs the built-in model only", a);
@@ -83,6 +95,8 @@ SimOptions parseSimArgs(const fwrt::Cli& cli) {
   else if (o.paced || o.stress || !o.json.empty())
     cli.usageError("--paced, --stress and --json belong to --timing N");
   if (!o.sim) cli.usageError("choose the run: --sim, or --timing N (the built-in model)");
+  if (o.faults.size() > 0 && o.timing > 0)
+    cli.usageError("--fault is for --sim runs (a --timing run restarts the model after every fall)");
   if (o.run.tick_us > 0 && o.timing > 0)
     cli.usageError("--tick-us slows the wall tick for emulators that cannot keep 1 kHz; --timing measures the real 1 kHz");
   if (o.run.no_overrun_safe && o.timing > 0)

@@ -10,6 +10,7 @@
 #include "firmware/app/jump_program.hpp"
 #include "firmware/runtime/cli.hpp"
 #include "firmware/runtime/run_options.hpp"
+#include "hil/emulator/fault_spec.hpp"
 
 namespace omnileap::fwsim {
 
@@ -20,6 +21,7 @@ struct SimOptions {
   long long timing = 0;
   bool paced = false, stress = false;
   std::string json;
+  hil::FaultInjector faults;  // --fault SPEC (--sim only)
 };
 
 // Parses argv; --help prints the usage and exits 0, bad usage exits 2.

@@ -98,6 +98,7 @@ void Recorder::hook(void* p) {
     r->app->restart();
   }
   if (r->emu) {
+    if (r->drill) r->drill->beforeModelTick(*r->emu, *r->app);
     const int64_t t0 = r->clock->now_ns();
     r->emu->tick(1e-3);
     if (r->record) r->model.push_back(r->clock->now_ns() - t0);

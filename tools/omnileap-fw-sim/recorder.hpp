@@ -18,6 +18,7 @@
 #include "hil/emulator/inproc_robot.hpp"
 #include "platform/clock.hpp"
 #include "platform/rt_throttle.hpp"
+#include "drill.hpp"
 #include "options.hpp"
 #include "timing_report.hpp"
 
@@ -53,6 +54,7 @@ struct Recorder {
   std::atomic<bool>* stop = nullptr;  // set when a normal --sim run is done
   std::vector<std::string> safe_log;  // causes of the safe states that led to a restart (first 20)
   SimRig* rig = nullptr;
+  Drill* drill = nullptr;  // --fault: applied before every model tick
 
   // Wires the recorder for a run of `o` and returns the ticks to run (0:
   // until *stop, which the hook sets once a --sim program is done). --timing

@@ -21,6 +21,7 @@
 #include "drivers/can/can_filter.hpp"
 #include "drivers/can/socketcan_bus.hpp"
 #include "hil/emulator/actuator_emulator.hpp"
+#include "hil/emulator/fault_spec.hpp"
 #include "hil/emulator/slcan_adapter_emulator.hpp"
 #include "omnileap_config.hpp"
 #include "platform/clock.hpp"
@@ -31,8 +32,8 @@ using namespace omnileap;
 
 namespace {
 
-const char* kUsage = R"(usage: omnileap-robot-emu --can IF0,IF1,IF2,IF3,IF4 [--lockstep] [--ticks N] [--quiet]
-       omnileap-robot-emu --slcan-pty [--lockstep] [--ticks N] [--quiet]
+const char* kUsage = R"(usage: omnileap-robot-emu --can IF0,IF1,IF2,IF3,IF4 [--lockstep] [--ticks N] [--fault SPEC]... [--quiet]
+       omnileap-robot-emu --slcan-pty [--lockstep] [--ticks N] [--fault SPEC]... [--quiet]
 
 The built-in Mini Cheetah model (hil/sim) behind emulated motor boards and
 IMU (hil/emulator) on real buses, paced at 1 kHz, for running omnileap-fw
@@ -48,10 +49,15 @@ unchanged against it as a second process.
                       machine is; pair with omnileap-fw --tick-us when the firmware's
                       1 kHz would outrun it (a TCG VM)
   --ticks N           stop after N model ticks (default: until SIGINT/SIGTERM)
+  --fault SPEC        inject a fault at its model tick (up to 8); tick 0 = the firmware's
+                      first frame (paced) or its first command set (--lockstep)
   --quiet             no summary at the end
   --help              this text
-At exit: a summary (model ticks, frames per bus, motors in motor mode, body
-height). Exit 0 ok, 1 a bus could not be opened, 2 bad usage.
+)";
+
+const char* kUsageTail = R"(At exit: a summary (model ticks, frames per bus, motors in motor mode, body
+height; each fault and the model tick it started). Exit 0 ok, 1 a bus could not be
+opened, 2 bad usage.
 )";
 
 std::atomic<bool> g_stop{false};
@@ -99,10 +105,13 @@ int main(int argc, char** argv) {
   fwrt::NameList ifs;
   bool slcan = false, quiet = false, lockstep = false;
   long long max_ticks = 0;
+  static hil::FaultInjector faults;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
+      std::fputs(hil::kFaultSpecUsage, stdout);
+      std::fputs(kUsageTail, stdout);
       return 0;
     } else if (a == "--can") {
       fwrt::splitList(args.value(i), ifs);
@@ -112,6 +121,11 @@ int main(int argc, char** argv) {
       lockstep = true;
     } else if (a == "--ticks") {
       max_ticks = args.count(argv[i], args.value(i), 1, 1000000000LL);
+    } else if (a == "--fault") {
+      hil::FaultSpec f;
+      char err[320];
+      if (!hil::parseFaultSpec(args.value(i), f, err, sizeof err)) args.usageError("%s", err);
+      if (!faults.add(f)) args.usageError("at most %d --fault options", hil::FaultInjector::kMax);
     } else if (a == "--quiet") {
       quiet = true;
     } else {
@@ -183,6 +197,7 @@ int main(int argc, char** argv) {
       // The model does not move until a whole command set is in: no hold
       // needed before the firmware's first frames, and no pace to keep.
       if (emu.receiveCommandSet()) {
+        faults.beforeTick(emu);
         const int64_t s0 = platform::monotonicNs();
         emu.step(1e-3);
         const int64_t ds = platform::monotonicNs() - s0;
@@ -204,7 +219,10 @@ int main(int argc, char** argv) {
       for (int j = 0; j < kNumJoints; ++j)
         powered = powered || emu.counters(j).specials > 0 || emu.counters(j).commands > 0;
       if (!powered) sim.reset(standing);
+      else faults.setOrigin(emu.ticks());
     }
+    // Fault ticks count from power-up (the model's ticks before it are holds).
+    if (powered) faults.beforeTick(emu);
     emu.tick(1e-3);
     for (auto& a : adapters) a->pump();
     next += 1000000;
@@ -229,6 +247,13 @@ int main(int argc, char** argv) {
                   "replies mean %.0f us, max %.0f us\n",
                   (unsigned long long)waits, n > 0 ? double(step_sum_ns) * 1e-3 / double(n) : 0.0,
                   double(step_max_ns) * 1e-3);
+    for (int i = 0; i < faults.size(); ++i) {
+      char spec[128];
+      hil::formatFaultSpec(faults.spec(i), spec, sizeof spec);
+      std::printf("omnileap-robot-emu: fault %s: ", spec);
+      if (faults.startedTick(i) >= 0) std::printf("started at model tick %lld\n", (long long)faults.startedTick(i));
+      else std::printf("never started (the run ended first)\n");
+    }
   }
   return 0;
 }

@@ -251,10 +251,13 @@ TEST(RobotIo, BusOffLatchesUntilRestart) {
   r.finish();
   r.receive();
   EXPECT_FALSE(r.io().busOff(1));
-  // A down interface counts as unusable.
+  // A down interface (a vanished adapter, a stopped interface) is unusable
+  // too, and named as lost, not as bus-off.
   r.firmwareEnd(2).setDown(true);
   r.receive();
-  EXPECT_TRUE(r.io().busOff(2));
+  EXPECT_TRUE(r.io().busLost(2));
+  EXPECT_FALSE(r.io().busOff(2));
+  EXPECT_FALSE(r.io().busLost(1));
 }
 
 }  // namespace

@@ -1,0 +1,169 @@
+#!/usr/bin/env bash
+# The firmware's logs (firmware/runtime/logger, the same in omnileap-fw and
+# omnileap-fw-sim): an unwritable log refused before the run (exit 1, path
+# and OS error; the robot binary before it touches a bus); a complete run
+# (exit 0, nothing lost, every frame and row in the files); a FIFO nobody
+# reads and SIGINT: the run still ends (guarded at 10 s; the logger gives up
+# after 0.5 s) with the counts and exit 4, or 0 with --log-lossy-ok; a slow
+# reader: the loss counted, a comment at each gap whose counts add up, the
+# file parsed by canlog and by can-utils (log2asc; canplayer when this
+# kernel has SocketCAN) with every written frame in it.
+set -u
+BIN=${OMNILEAP_BIN:-build/bin}/omnileap-fw-sim
+FW=${OMNILEAP_BIN:-build/bin}/omnileap-fw
+CANLOG=${OMNILEAP_BIN:-build/bin}/canlog
+for b in "$BIN" "$FW" "$CANLOG"; do
+  [ -x "$b" ] || { echo "fw_logs: $b not built"; exit 1; }
+done
+command -v python3 >/dev/null || { echo "python3 not found"; exit 77; }
+tmp=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+RUN=(--sim --no-rt)
+
+# Waits for pid to exit, at most $2 tenths of a second; fails otherwise.
+waitExit() {
+  local pid=$1 n=$2
+  for _ in $(seq "$n"); do
+    kill -0 "$pid" 2>/dev/null || return 0
+    sleep 0.1
+  done
+  return 1
+}
+
+# A reader of FIFO $1 that opens it at once and never reads (until killed).
+stalledReader() {
+  python3 -c 'import os,sys,time
+fd = os.open(sys.argv[1], os.O_RDONLY | os.O_NONBLOCK)
+open(sys.argv[2], "w").close()
+time.sleep(300)' "$1" "$2" &
+  pids+=($!)
+  for _ in $(seq 100); do [ -e "$2" ] && return 0; sleep 0.05; done
+  fail "FIFO reader did not start"
+}
+
+# 1. Unwritable logs: refused before the run.
+for opt in --log-can --log-csv; do
+  "$BIN" "${RUN[@]}" --fast --ticks 200 $opt /dev/full >"$tmp/o" 2>"$tmp/e"; rc=$?
+  [ $rc -eq 1 ] || fail "$opt /dev/full exited $rc, not 1"
+  grep -q "/dev/full: No space left on device" "$tmp/e" || { cat "$tmp/e"; fail "$opt /dev/full: no path + OS error"; }
+  grep -q "ticks, mode" "$tmp/o" && fail "$opt /dev/full: the run started"
+done
+"$BIN" "${RUN[@]}" --fast --ticks 200 --log-csv "$tmp" >"$tmp/o" 2>"$tmp/e"; rc=$?
+[ $rc -eq 1 ] && grep -q "$tmp: Is a directory" "$tmp/e" || { cat "$tmp/e"; fail "a directory as --log-csv: rc $rc"; }
+"$BIN" "${RUN[@]}" --fast --ticks 200 --log-can "$tmp/no/such/dir/x.log" >"$tmp/o" 2>"$tmp/e"; rc=$?
+[ $rc -eq 1 ] && grep -q "no/such/dir/x.log: No such file or directory" "$tmp/e" || { cat "$tmp/e"; fail "missing directory: rc $rc"; }
+mkfifo "$tmp/nobody"
+"$BIN" "${RUN[@]}" --fast --ticks 200 --log-can "$tmp/nobody" >"$tmp/o" 2>"$tmp/e"; rc=$?
+[ $rc -eq 1 ] && grep -q "a FIFO with no reader" "$tmp/e" || { cat "$tmp/e"; fail "FIFO without reader: rc $rc"; }
+# The robot binary: the log is refused before any bus is opened (the bus here does not exist).
+"$FW" --slcan "$tmp/no-such-tty" --ticks 10 --log-can /dev/full >"$tmp/o" 2>"$tmp/e"; rc=$?
+[ $rc -eq 1 ] || fail "omnileap-fw --log-can /dev/full exited $rc"
+grep -q "/dev/full: No space left on device" "$tmp/e" || { cat "$tmp/e"; fail "omnileap-fw: /dev/full not named"; }
+grep -q "no-such-tty" "$tmp/e" && fail "omnileap-fw opened the buses before checking the log"
+
+# 2. A complete run: exit 0, nothing lost, every frame and row in the files.
+"$BIN" "${RUN[@]}" --fast --ticks 400 --log-can "$tmp/a.log" --log-csv "$tmp/a.csv" >"$tmp/o" 2>"$tmp/e" \
+  || { cat "$tmp/e"; fail "a complete logged run exited non-zero"; }
+line=$(grep "^logs: " "$tmp/o") || fail "no logs line"
+frames=$(sed -E 's/^logs: ([0-9]+) frames, ([0-9]+) rows written.*/\1/' <<<"$line")
+rows=$(sed -E 's/^logs: ([0-9]+) frames, ([0-9]+) rows written.*/\2/' <<<"$line")
+grep -q "lost 0 frames .* 0 rows" <<<"$line" || fail "complete run: $line"
+[ "$rows" -eq 400 ] || fail "complete run: $rows rows written, not 400"
+[ "$(grep -vc '^#' "$tmp/a.log")" -eq "$frames" ] || fail "the CAN log does not hold the $frames frames"
+[ "$(($(wc -l <"$tmp/a.csv") - 1))" -eq "$rows" ] || fail "the CSV does not hold the $rows rows"
+python3 - "$tmp/a.csv" <<'PY' || fail "CSV tick / lost_before columns"
+import csv, sys
+r = list(csv.DictReader(open(sys.argv[1])))
+assert [int(x["tick"]) for x in r] == list(range(len(r)))
+assert all(x["lost_before"] == "0" for x in r)
+PY
+"$CANLOG" stats "$tmp/a.log" >"$tmp/s" 2>&1 || { cat "$tmp/s"; fail "canlog stats on a complete log"; }
+
+# 3. A FIFO nobody reads, then SIGINT: the run ends, with the counts, exit 4.
+mkfifo "$tmp/f"
+stalledReader "$tmp/f" "$tmp/ready"
+"$BIN" "${RUN[@]}" --ticks 100000 --log-can "$tmp/f" >"$tmp/o" 2>"$tmp/e" &
+fwpid=$!
+pids+=($fwpid)
+sleep 2
+kill -INT $fwpid
+waitExit $fwpid 100 || fail "omnileap-fw-sim did not exit within 10 s of SIGINT with a stalled FIFO reader"
+wait $fwpid; rc=$?
+[ $rc -eq 4 ] || { cat "$tmp/o" "$tmp/e"; fail "stalled FIFO: exit $rc, not 4 (log incomplete)"; }
+grep -q "log incomplete: [1-9][0-9]* frames" "$tmp/e" || { cat "$tmp/e"; fail "stalled FIFO: no 'log incomplete' message"; }
+grep -Eq "^logs: [0-9]+ frames.* lost [1-9][0-9]* frames \([0-9]+ ring full, [1-9][0-9]* unwritten\)" "$tmp/o" \
+  || { cat "$tmp/o"; fail "stalled FIFO: the unwritten frames are not counted"; }
+grep -q "ticks, mode" "$tmp/o" || fail "stalled FIFO: no run summary"
+# The same with --log-lossy-ok: the loss is reported, the exit status is 0.
+"$BIN" "${RUN[@]}" --ticks 100000 --log-can "$tmp/f" --log-lossy-ok >"$tmp/o" 2>"$tmp/e" &
+fwpid=$!
+pids+=($fwpid)
+sleep 2
+kill -TERM $fwpid
+waitExit $fwpid 100 || fail "did not exit within 10 s of SIGTERM"
+wait $fwpid; rc=$?
+[ $rc -eq 0 ] || { cat "$tmp/e"; fail "--log-lossy-ok: exit $rc, not 0"; }
+grep -q "(accepted: --log-lossy-ok)" "$tmp/e" || fail "--log-lossy-ok: the loss is not reported"
+
+# 4. A slow reader (16 KiB every 20 ms, ~0.8 MB/s) of a run faster than real
+# time (--fast): the ring overflows; each gap is marked where it happened.
+mkfifo "$tmp/g"
+python3 -c 'import os,sys,time
+fd = os.open(sys.argv[1], os.O_RDONLY)
+out = open(sys.argv[2], "wb")
+while True:
+    b = os.read(fd, 16384)
+    if not b: break
+    out.write(b)
+    time.sleep(0.02)' "$tmp/g" "$tmp/slow.log" &
+rdpid=$!
+pids+=($rdpid)
+sleep 0.3
+"$BIN" "${RUN[@]}" --fast --ticks 30000 --log-can "$tmp/g" --log-csv "$tmp/slow.csv" >"$tmp/o" 2>"$tmp/e"; rc=$?
+waitExit $rdpid 100 || fail "the slow reader did not see the end of the FIFO"
+[ $rc -eq 4 ] || { cat "$tmp/o" "$tmp/e"; fail "slow reader: exit $rc, not 4"; }
+line=$(grep "^logs: " "$tmp/o")
+python3 - "$tmp/slow.log" "$line" <<'PY' || fail "slow reader: gap comments do not add up"
+import re, sys
+log, line = sys.argv[1], sys.argv[2]
+m = re.match(r"logs: (\d+) frames, \d+ rows written; lost (\d+) frames \((\d+) ring full, (\d+) unwritten\)", line)
+written, lost, ring, unwritten = map(int, m.groups())
+assert ring > 0, "no ring overflow: the test did not stress the logger (%s)" % line
+records, marked, gaps, bad = 0, 0, 0, 0
+for l in open(log, "rb").read().decode().split("\n")[:-1]:
+    if l.startswith("("): records += 1
+    elif l.startswith("# lost "):
+        marked += int(l.split()[2]); gaps += 1
+    elif not l.startswith("#"): bad += 1
+assert bad == 0, bad
+assert records == written, (records, written)
+# Frames lost to the full ring are all marked, unless the stop budget ran
+# out before the closing comment could be written (then they are unwritten).
+assert marked == ring or (unwritten > 0 and marked <= ring), (marked, ring, unwritten)
+assert gaps >= 1
+print("slow reader: %d frames written, %d marked lost in %d gaps, %d unwritten" % (records, marked, gaps, unwritten))
+PY
+"$CANLOG" stats "$tmp/slow.log" >"$tmp/s" 2>&1 || { cat "$tmp/s"; fail "canlog stats does not accept the gap comments"; }
+grep -Eq "[1-9][0-9]* comments" "$tmp/s" || { cat "$tmp/s"; fail "canlog stats does not count the gap comments"; }
+recs=$(grep -c '^(' "$tmp/slow.log")
+asc=$(log2asc -I "$tmp/slow.log" sim0 sim1 sim2 sim3 sim4 2>/dev/null | grep -Ec ' (Rx|Tx) ')
+[ "$asc" -eq "$recs" ] || fail "log2asc read $asc of the $recs frames (comment lines not skipped?)"
+python3 - "$tmp/slow.csv" <<'PY' || fail "slow reader: CSV gaps"
+import csv, sys
+r = list(csv.DictReader(open(sys.argv[1])))
+t = [int(x["tick"]) for x in r]
+lost = [int(x["lost_before"]) for x in r]
+assert all(b - a - 1 == l for a, b, l in zip(t, t[1:], lost[1:])), "lost_before does not match the tick jumps"
+PY
+if canplayer -I /dev/null 2>&1 | grep -q "Address family not supported"; then
+  echo "fw_logs: canplayer skipped (no SocketCAN in this kernel); log2asc and canlog read the gap comments"
+else
+  canplayer -t -I "$tmp/slow.log" stdout=sim0 >"$tmp/cp" 2>&1 || { cat "$tmp/cp"; fail "canplayer refused the log"; }
+fi
+echo "fw_logs: ok"
