@@ -10,9 +10,11 @@ set -u
 BIN=${1:-build/bin}/omnileap-fw-sim
 [ -x "$BIN" ] || { echo "fault-drill: $BIN not built (make build/bin/omnileap-fw-sim)"; exit 1; }
 
-# Program: one 0.15 m forward jump after the start-up (hand-over ~2.3 s) and 0.5 s of standing.
+# Program: one 0.15 m forward jump: hand-over from the start-up at ~2.05 s,
+# 0.5 s standing, PREPARE from 2.55 s, PUSH 2.70 s, FLIGHT 3.04-3.30 s,
+# LANDING to 3.90 s. Each fault at 2.3 s (standing) and 3.1 s (in flight).
 PROGRAM="0:0.15"
-TIMES="2.6s 3.1s"
+TIMES="2.3s 3.1s"
 FAULTS="drop:motor=4 drop:bus=2 corrupt:bus=1 corrupt:bus=1,rate=0.3 imu:stop imu:nan imu:saturate
 busoff:bus=2 busoff:bus=4 delay:motor=7,ms=3 delay:motor=7,ms=8 flood:bus=0,fpt=400 forge:motor=2,q=12.5"
 # Faults the firmware is meant to ride through (no safe state): replies 3 ms

@@ -67,21 +67,29 @@ mkfifo "$tmp/nobody"
 grep -q "/dev/full: No space left on device" "$tmp/e" || { cat "$tmp/e"; fail "omnileap-fw: /dev/full not named"; }
 grep -q "no-such-tty" "$tmp/e" && fail "omnileap-fw opened the buses before checking the log"
 
-# 2. A complete run: exit 0, nothing lost, every frame and row in the files.
-"$BIN" "${RUN[@]}" --fast --ticks 400 --log-can "$tmp/a.log" --log-csv "$tmp/a.csv" >"$tmp/o" 2>"$tmp/e" \
-  || { cat "$tmp/e"; fail "a complete logged run exited non-zero"; }
+# 2. A normal run: every frame in the CAN log; every tick a row or counted.
+# On a loaded host a tick can overrun (the first one, cold, often does), and
+# the scheduler then skips that tick's log stage: exit 4 with exactly those
+# rows counted as skipped and marked in lost_before; nothing else may be lost.
+"$BIN" "${RUN[@]}" --fast --ticks 400 --log-can "$tmp/a.log" --log-csv "$tmp/a.csv" >"$tmp/o" 2>"$tmp/e"; rc=$?
+[ $rc -eq 0 ] || [ $rc -eq 4 ] || { cat "$tmp/e"; fail "a logged run exited $rc"; }
 line=$(grep "^logs: " "$tmp/o") || fail "no logs line"
-frames=$(sed -E 's/^logs: ([0-9]+) frames, ([0-9]+) rows written.*/\1/' <<<"$line")
-rows=$(sed -E 's/^logs: ([0-9]+) frames, ([0-9]+) rows written.*/\2/' <<<"$line")
-grep -q "lost 0 frames .* 0 rows" <<<"$line" || fail "complete run: $line"
-[ "$rows" -eq 400 ] || fail "complete run: $rows rows written, not 400"
-[ "$(grep -vc '^#' "$tmp/a.log")" -eq "$frames" ] || fail "the CAN log does not hold the $frames frames"
-[ "$(($(wc -l <"$tmp/a.csv") - 1))" -eq "$rows" ] || fail "the CSV does not hold the $rows rows"
-python3 - "$tmp/a.csv" <<'PY' || fail "CSV tick / lost_before columns"
-import csv, sys
-r = list(csv.DictReader(open(sys.argv[1])))
-assert [int(x["tick"]) for x in r] == list(range(len(r)))
-assert all(x["lost_before"] == "0" for x in r)
+python3 - "$tmp/a.csv" "$tmp/a.log" "$line" $rc <<'PY' || fail "complete run: $line"
+import csv, re, sys
+rows_csv = list(csv.DictReader(open(sys.argv[1])))
+log, line, rc = sys.argv[2], sys.argv[3], int(sys.argv[4])
+m = re.match(r"logs: (\d+) frames, (\d+) rows written; lost (\d+) frames \(\d+ ring full, \d+ unwritten\), "
+             r"(\d+) rows \((\d+) ring full, (\d+) log stage skipped, (\d+) unwritten\)", line)
+frames, rows, lost_f, lost_r, ring_r, skipped, unwr_r = map(int, m.groups())
+assert lost_f == 0 and ring_r == 0 and unwr_r == 0, line
+assert rows + skipped == 400, line
+assert (rc == 4) == (skipped > 0), (rc, line)
+assert sum(1 for l in open(log) if l.startswith("(")) == frames
+assert len(rows_csv) == rows
+t = [int(x["tick"]) for x in rows_csv]
+lost = [int(x["lost_before"]) for x in rows_csv]
+assert lost[0] == t[0] and all(b - a - 1 == l for a, b, l in zip(t, t[1:], lost[1:]))
+assert sum(lost) + (399 - t[-1]) == skipped, (sum(lost), t[-1], skipped)
 PY
 "$CANLOG" stats "$tmp/a.log" >"$tmp/s" 2>&1 || { cat "$tmp/s"; fail "canlog stats on a complete log"; }
 
@@ -91,7 +99,7 @@ stalledReader "$tmp/f" "$tmp/ready"
 "$BIN" "${RUN[@]}" --ticks 100000 --log-can "$tmp/f" >"$tmp/o" 2>"$tmp/e" &
 fwpid=$!
 pids+=($fwpid)
-sleep 2
+sleep 1
 kill -INT $fwpid
 waitExit $fwpid 100 || fail "omnileap-fw-sim did not exit within 10 s of SIGINT with a stalled FIFO reader"
 wait $fwpid; rc=$?
@@ -104,31 +112,40 @@ grep -q "ticks, mode" "$tmp/o" || fail "stalled FIFO: no run summary"
 "$BIN" "${RUN[@]}" --ticks 100000 --log-can "$tmp/f" --log-lossy-ok >"$tmp/o" 2>"$tmp/e" &
 fwpid=$!
 pids+=($fwpid)
-sleep 2
+sleep 1
 kill -TERM $fwpid
 waitExit $fwpid 100 || fail "did not exit within 10 s of SIGTERM"
 wait $fwpid; rc=$?
 [ $rc -eq 0 ] || { cat "$tmp/e"; fail "--log-lossy-ok: exit $rc, not 0"; }
 grep -q "(accepted: --log-lossy-ok)" "$tmp/e" || fail "--log-lossy-ok: the loss is not reported"
 
-# 4. A slow reader (16 KiB every 20 ms, ~0.8 MB/s) of a run faster than real
-# time (--fast): the ring overflows; each gap is marked where it happened.
+# 4. A reader that stalls for 1.5 s after its first bytes, then reads at
+# full speed (cat), of a run faster than real time (--fast, 60000 ticks:
+# 2 s or more here): the ring overflows while the reader stalls, the logger
+# catches up, and the gap is marked where it happened.
 mkfifo "$tmp/g"
-python3 -c 'import os,sys,time
-fd = os.open(sys.argv[1], os.O_RDONLY)
-out = open(sys.argv[2], "wb")
+python3 -c 'import fcntl,os,sys,time
+fd = os.open(sys.argv[1], os.O_RDONLY | os.O_NONBLOCK)
+fcntl.fcntl(fd, fcntl.F_SETFL, fcntl.fcntl(fd, fcntl.F_GETFL) & ~os.O_NONBLOCK)
+open(sys.argv[3], "w").close()
+out = os.open(sys.argv[2], os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
 while True:
-    b = os.read(fd, 16384)
-    if not b: break
-    out.write(b)
-    time.sleep(0.02)' "$tmp/g" "$tmp/slow.log" &
+    b = os.read(fd, 65536)
+    if b: break
+    time.sleep(0.01)  # no writer yet
+os.write(out, b)
+time.sleep(1.5)
+os.dup2(fd, 0)
+os.dup2(out, 1)
+os.execvp("cat", ["cat"])' "$tmp/g" "$tmp/slow.log" "$tmp/ready2" &
 rdpid=$!
 pids+=($rdpid)
-sleep 0.3
-"$BIN" "${RUN[@]}" --fast --ticks 30000 --log-can "$tmp/g" --log-csv "$tmp/slow.csv" >"$tmp/o" 2>"$tmp/e"; rc=$?
+for _ in $(seq 100); do [ -e "$tmp/ready2" ] && break; sleep 0.05; done
+"$BIN" "${RUN[@]}" --fast --ticks 60000 --log-can "$tmp/g" --log-csv "$tmp/slow.csv" >"$tmp/o" 2>"$tmp/e"; rc=$?
 waitExit $rdpid 100 || fail "the slow reader did not see the end of the FIFO"
-[ $rc -eq 4 ] || { cat "$tmp/o" "$tmp/e"; fail "slow reader: exit $rc, not 4"; }
+[ $rc -eq 4 ] || { cat "$tmp/o" "$tmp/e"; fail "stalled reader: exit $rc, not 4"; }
 line=$(grep "^logs: " "$tmp/o")
+echo "fw_logs: $line"
 python3 - "$tmp/slow.log" "$line" <<'PY' || fail "slow reader: gap comments do not add up"
 import re, sys
 log, line = sys.argv[1], sys.argv[2]
@@ -147,7 +164,7 @@ assert records == written, (records, written)
 # out before the closing comment could be written (then they are unwritten).
 assert marked == ring or (unwritten > 0 and marked <= ring), (marked, ring, unwritten)
 assert gaps >= 1
-print("slow reader: %d frames written, %d marked lost in %d gaps, %d unwritten" % (records, marked, gaps, unwritten))
+print("stalled reader: %d frames written, %d marked lost in %d gaps, %d unwritten" % (records, marked, gaps, unwritten))
 PY
 "$CANLOG" stats "$tmp/slow.log" >"$tmp/s" 2>&1 || { cat "$tmp/s"; fail "canlog stats does not accept the gap comments"; }
 grep -Eq "[1-9][0-9]* comments" "$tmp/s" || { cat "$tmp/s"; fail "canlog stats does not count the gap comments"; }

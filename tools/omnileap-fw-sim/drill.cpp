@@ -38,10 +38,11 @@ void Drill::onCommand(void* self, int joint, const JointCommand& c) {
 }
 
 void Drill::beforeModelTick(hil::ActuatorEmulator& emu, const fw::FirmwareApp& app) {
-  // The frames of firmware tick `tick` arrived at the model during it (in-process links).
+  // damped_in_tick counts the frames the model read in its last tick: those
+  // of firmware tick `tick - 1` (the model reads a tick's frames after it).
   bool started = false;
   for (int i = 0; i < faults.size(); ++i) started = started || faults.startedTick(i) >= 0;
-  if (started && first_damped_tick < 0 && damped_in_tick == kNumJoints) first_damped_tick = tick;
+  if (started && first_damped_tick < 0 && damped_in_tick == kNumJoints) first_damped_tick = tick - 1;
   damped_in_tick = 0;
   if (safe_tick < 0 && app.supervisor().safe()) safe_tick = app.supervisor().safeSinceTick();
   faults.beforeTick(emu);
