@@ -29,6 +29,7 @@ void Drill::onCommand(void* self, int joint, const JointCommand& c) {
   const double tkd = 1.5 * step(p.kd_min, p.kd_max, 12) * ratio * ratio;
   const double ttau = 1.5 * step(p.t_min, p.t_max, 12) * ratio;
   ++d->frames;
+  ++d->frames_in_tick;
   const bool ok = inRange(c.q_ref, r.q_ref, tq) && inRange(c.qd_ref, r.qd_ref, tqd) && inRange(c.kp, r.kp, tkp) &&
                   inRange(c.kd, r.kd, tkd) && inRange(c.tau_ff, r.tau_ff, ttau);
   if (!ok) ++d->out_of_limit;
@@ -42,8 +43,10 @@ void Drill::beforeModelTick(hil::ActuatorEmulator& emu, const fw::FirmwareApp& a
   // of firmware tick `tick - 1` (the model reads a tick's frames after it).
   bool started = false;
   for (int i = 0; i < faults.size(); ++i) started = started || faults.startedTick(i) >= 0;
-  if (started && first_damped_tick < 0 && damped_in_tick == kNumJoints) first_damped_tick = tick - 1;
+  if (started && first_damped_tick < 0 && frames_in_tick > 0 && damped_in_tick == frames_in_tick)
+    first_damped_tick = tick - 1;
   damped_in_tick = 0;
+  frames_in_tick = 0;
   if (safe_tick < 0 && app.supervisor().safe()) safe_tick = app.supervisor().safeSinceTick();
   faults.beforeTick(emu);
   for (int i = 0; i < faults.size(); ++i)
