@@ -29,6 +29,10 @@ void onSignal(int) { g_stop.store(true); }
 
 int main(int argc, char** argv) {
   const fwrt::Cli cli("omnileap-fw", argc, argv);
+  // First: a Ctrl-C / SIGTERM during the set-up also ends the run cleanly (the loop
+  // sees the flag before its first tick) instead of killing the process.
+  signal(SIGINT, onSignal);
+  signal(SIGTERM, onSignal);
   const fwmain::RobotOptions o = fwmain::parseRobotArgs(cli);
   const fwrt::RunOptions& ro = o.run;
 
@@ -49,8 +53,6 @@ int main(int argc, char** argv) {
   if (ro.logging()) fwrt::startLoggerThread(cli, logger, ro.no_rt ? -1 : fwrt::otherCpu(ro.cpu));
   static fw::FirmwareApp app(hw.buses, clocks.clock(), cfg);
 
-  signal(SIGINT, onSignal);
-  signal(SIGTERM, onSignal);
   static fwrt::ControlRun run;
   const uint64_t ticks = ro.ticks > 0 ? uint64_t(ro.ticks) : 0;  // 0: until Ctrl-C / SIGTERM
   fwrt::configureControl(run, cli.prog(), ro, app, clocks.clock(), ticks, true, &g_stop);

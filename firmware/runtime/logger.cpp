@@ -171,8 +171,18 @@ void Logger::run() {
     const uint64_t dropped = rings_.frames_dropped.load(std::memory_order_relaxed);
     if (dropped > marked_lost_) gapComment(dropped - marked_lost_, "after the last logged frame");
   }
-  can_.flush(&Logger::giveUp, this);
+  const bool can_done = can_.flush(&Logger::giveUp, this);
   csv_.flush(&Logger::giveUp, this);
+  // The last line says whether the log is whole: a file cut short (stop
+  // budget, write error) has no such line.
+  if (use_can_ && can_done && !can_.failed() && !giveUp(this)) {
+    const uint64_t lost = rings_.frames_dropped.load(std::memory_order_relaxed) + frames_discarded_;
+    char line[128];
+    const int n = lost == 0 ? std::snprintf(line, sizeof line, "# end of log: complete\n")
+                            : std::snprintf(line, sizeof line, "# end of log: %llu frames lost (marked above)\n",
+                                            (unsigned long long)lost);
+    if (can_.append(line, size_t(n), true, &Logger::giveUp, this)) can_.flush(&Logger::giveUp, this);
+  }
 }
 
 void Logger::stop() {

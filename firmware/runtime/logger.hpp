@@ -12,6 +12,8 @@
 //  - rows: every row has its tick; the last CSV column, lost_before, is the
 //    number of ticks with no row just before it (ring full, or the log
 //    stage skipped after an overrun);
+//  - the last line of a whole CAN log is "# end of log: complete" (or
+//    "... N frames lost (marked above)"); a log cut short has none;
 //  - stop(): the thread drains and writes for at most the stop budget
 //    (kStopBudgetMs), then gives up on a reader that does not read; what
 //    was left is counted as unwritten.

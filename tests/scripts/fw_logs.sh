@@ -91,7 +91,24 @@ lost = [int(x["lost_before"]) for x in rows_csv]
 assert lost[0] == t[0] and all(b - a - 1 == l for a, b, l in zip(t, t[1:], lost[1:]))
 assert sum(lost) + (399 - t[-1]) == skipped, (sum(lost), t[-1], skipped)
 PY
+[ "$(tail -1 "$tmp/a.log")" = "# end of log: complete" ] || fail "a complete log does not say so in its last line"
 "$CANLOG" stats "$tmp/a.log" >"$tmp/s" 2>&1 || { cat "$tmp/s"; fail "canlog stats on a complete log"; }
+
+# 2b. A 64 KiB file system (when this user may mount one): the write error
+# mid-run is reported with the path, exit 1, and the cut log does not end
+# with the "end of log" line.
+mkdir "$tmp/small"
+if mount -t tmpfs -o size=64k tmpfs "$tmp/small" 2>/dev/null; then
+  "$BIN" "${RUN[@]}" --fast --ticks 3000 --log-can "$tmp/small/fw.log" --log-csv "$tmp/small/fw.csv" >"$tmp/o" 2>"$tmp/e"; rc=$?
+  tail -1 "$tmp/small/fw.log" | grep -q "end of log" && { umount "$tmp/small"; fail "a cut log ends with the end-of-log line"; }
+  umount "$tmp/small"
+  [ $rc -eq 1 ] || { cat "$tmp/e"; fail "64 KiB tmpfs: exit $rc, not 1"; }
+  grep -q "cannot write $tmp/small/fw.log: No space left on device" "$tmp/e" || { cat "$tmp/e"; fail "64 KiB tmpfs: CAN log error"; }
+  grep -q "cannot write $tmp/small/fw.csv: No space left on device" "$tmp/e" || { cat "$tmp/e"; fail "64 KiB tmpfs: CSV error"; }
+  grep -Eq "lost [1-9][0-9]* frames \(0 ring full, [1-9][0-9]* unwritten\)" "$tmp/o" || { cat "$tmp/o"; fail "64 KiB tmpfs: unwritten not counted"; }
+else
+  echo "fw_logs: 64 KiB tmpfs part skipped (mount not permitted here)"
+fi
 
 # 3. A FIFO nobody reads, then SIGINT: the run ends, with the counts, exit 4.
 mkfifo "$tmp/f"

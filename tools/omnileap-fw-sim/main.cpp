@@ -33,6 +33,10 @@ const char* const kSimNames[fw::kLogBusNames] = {"sim0", "sim1", "sim2", "sim3",
 
 int main(int argc, char** argv) {
   const fwrt::Cli cli("omnileap-fw-sim", argc, argv);
+  // First: a Ctrl-C / SIGTERM during the set-up also ends the run cleanly (the loop
+  // sees the flag before its first tick) instead of killing the process.
+  signal(SIGINT, onSignal);
+  signal(SIGTERM, onSignal);
   const SimOptions o = parseSimArgs(cli);
   const fwrt::RunOptions& ro = o.run;
   const bool timing = o.timing > 0;
@@ -57,8 +61,6 @@ int main(int argc, char** argv) {
   auto app = std::make_unique<fw::FirmwareApp>(buses, clocks.clock(), cfg);
 
   const bool paced = timing ? o.paced : !o.fast;
-  signal(SIGINT, onSignal);
-  signal(SIGTERM, onSignal);
   Recorder rec;
   const uint64_t ticks = rec.setUp(o, program, app.get(), rig.get(), &clocks.clock(), &g_stop);
   auto drill = std::make_unique<Drill>();

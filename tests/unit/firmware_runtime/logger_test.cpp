@@ -74,6 +74,7 @@ long readFd(void* ctx, char* buf, size_t n) { return long(::read(*static_cast<in
 
 struct Parsed {
   uint64_t records = 0, comments = 0, errors = 0, lost_in_comments = 0;
+  std::string last;  // the last line
   std::vector<uint64_t> lost_at;  // records written before each gap comment
 };
 
@@ -86,6 +87,7 @@ Parsed parseLog(const std::string& path) {
   for (;;) {
     const canlog::CandumpReader::Event e = r.next();
     if (e == canlog::CandumpReader::Event::kEnd || e == canlog::CandumpReader::Event::kReadError) break;
+    p.last = r.line();
     if (e == canlog::CandumpReader::Event::kRecord) ++p.records;
     if (e == canlog::CandumpReader::Event::kError) ++p.errors;
     if (e == canlog::CandumpReader::Event::kComment) {
@@ -136,7 +138,8 @@ TEST(FwLogger, FullRingLeavesACountedGapCommentAtTheGap) {
   ASSERT_EQ(p.lost_at.size(), 2u);
   EXPECT_EQ(p.lost_at[0], cap - 10);  // the gap sits after the frames that were in the ring
   EXPECT_EQ(p.lost_at[1], cap);       // the closing comment after the last frame
-  EXPECT_EQ(p.comments, 3u);          // the header line + the two gaps
+  EXPECT_EQ(p.comments, 4u);          // the header line, the two gaps, the end line
+  EXPECT_EQ(p.last, "# end of log: 1007 frames lost (marked above)");
 }
 
 // Rows carry their tick: the CSV's last column is the count of ticks
