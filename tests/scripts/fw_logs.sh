@@ -125,8 +125,14 @@ grep -q "log incomplete: [1-9][0-9]* frames" "$tmp/e" || { cat "$tmp/e"; fail "s
 grep -Eq "^logs: [0-9]+ frames.* lost [1-9][0-9]* frames \([0-9]+ ring full, [1-9][0-9]* unwritten\)" "$tmp/o" \
   || { cat "$tmp/o"; fail "stalled FIFO: the unwritten frames are not counted"; }
 grep -q "ticks, mode" "$tmp/o" || fail "stalled FIFO: no run summary"
-# The same with --log-lossy-ok: the loss is reported, the exit status is 0.
-"$BIN" "${RUN[@]}" --ticks 100000 --log-can "$tmp/f" --log-lossy-ok >"$tmp/o" 2>"$tmp/e" &
+# The same FIFO again: its pipe is still full, so not even the first line
+# can be written: refused before the run.
+"$BIN" "${RUN[@]}" --ticks 100 --log-can "$tmp/f" >"$tmp/o" 2>"$tmp/e"; rc=$?
+[ $rc -eq 1 ] && grep -q "nothing could be written in 1000 ms" "$tmp/e" || { cat "$tmp/e"; fail "full FIFO: rc $rc"; }
+# A fresh one with --log-lossy-ok: the loss is reported, the exit status is 0.
+mkfifo "$tmp/f2"
+stalledReader "$tmp/f2" "$tmp/ready3"
+"$BIN" "${RUN[@]}" --ticks 100000 --log-can "$tmp/f2" --log-lossy-ok >"$tmp/o" 2>"$tmp/e" &
 fwpid=$!
 pids+=($fwpid)
 sleep 1
