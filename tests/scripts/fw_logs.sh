@@ -202,7 +202,10 @@ lost = [int(x["lost_before"]) for x in r]
 assert all(b - a - 1 == l for a, b, l in zip(t, t[1:], lost[1:])), "lost_before does not match the tick jumps"
 PY
 if canplayer -I /dev/null 2>&1 | grep -q "Address family not supported"; then
-  echo "fw_logs: canplayer skipped (no SocketCAN in this kernel); log2asc and canlog read the gap comments"
+  # What canplayer does with them is documented in its own help text.
+  canplayer -h 2>&1 | grep -q "Lines in the logfile not beginning with '(' (start of timestamp) are ignored" \
+    || fail "canplayer's help no longer says it skips lines not starting with '('"
+  echo "fw_logs: canplayer not run (no SocketCAN in this kernel; its help says it skips comment lines); log2asc and canlog read the gap comments"
 else
   canplayer -t -I "$tmp/slow.log" stdout=sim0 >"$tmp/cp" 2>&1 || { cat "$tmp/cp"; fail "canplayer refused the log"; }
 fi
