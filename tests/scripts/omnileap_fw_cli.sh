@@ -21,11 +21,11 @@ fail() { echo "FAIL: $*"; exit 1; }
 # --help: exit 0; the robot binary names its bus, program, run-length and
 # logging options, the host tool the model and timing options.
 out=$("$FW" --help) || fail "omnileap-fw --help exited non-zero"
-for w in --can --slcan --program --ticks --tick-us --no-overrun-safe --startup-hold --log-can --log-csv --priority --no-rt "Exit status"; do
+for w in --can --slcan --program --ticks --tick-us --no-overrun-safe --startup-hold --log-can --log-csv --log-lossy-ok --priority --no-rt "Exit status" "4 log incomplete"; do
   grep -q -- "$w" <<<"$out" || fail "omnileap-fw --help does not mention $w"
 done
 out=$("$BIN" --help) || fail "omnileap-fw-sim --help exited non-zero"
-for w in --sim --program --fast --timing --paced --stress --json --log-can --log-csv --tick-us "Exit status"; do
+for w in --sim --program --fast --timing --paced --stress --json --log-can --log-csv --log-lossy-ok --fault --tick-us "Exit status" "4 log incomplete"; do
   grep -q -- "$w" <<<"$out" || fail "omnileap-fw-sim --help does not mention $w"
 done
 

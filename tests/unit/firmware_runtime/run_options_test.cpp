@@ -59,9 +59,11 @@ TEST(FwRuntimeSplitList, KeepsOrderEmptyNamesAndCountsTheRest) {
 TEST(FwRuntimeRunOptions, ConsumesSharedOptionsWithTheirValues) {
   Argv a({"x", "--program", "0:0.15", "--repeat", "--dwell", "1.5", "--ticks", "42", "--tick-us", "2000",
           "--no-overrun-safe", "--startup-hold", "7", "--log-can", "f.log", "--log-csv", "", "--priority", "0",
-          "--cpu", "0", "--no-rt", "--tsc"});
+          "--cpu", "0", "--no-rt", "--tsc", "--log-lossy-ok"});
   fwrt::RunOptions o = fwrt::RunOptions::defaults();
+  EXPECT_FALSE(o.log_lossy_ok);
   ASSERT_TRUE(parseAll(a, o));
+  EXPECT_TRUE(o.log_lossy_ok);
   EXPECT_STREQ(o.program_text, "0:0.15");
   EXPECT_TRUE(o.repeat);
   EXPECT_DOUBLE_EQ(o.dwell, 1.5);
