@@ -125,8 +125,16 @@ grep -q "log incomplete: [1-9][0-9]* frames" "$tmp/e" || { cat "$tmp/e"; fail "s
 grep -Eq "^logs: [0-9]+ frames.* lost [1-9][0-9]* frames \([0-9]+ ring full, [1-9][0-9]* unwritten\)" "$tmp/o" \
   || { cat "$tmp/o"; fail "stalled FIFO: the unwritten frames are not counted"; }
 grep -q "ticks, mode" "$tmp/o" || fail "stalled FIFO: no run summary"
-# The same FIFO again: its pipe is still full, so not even the first line
-# can be written: refused before the run.
+# The same FIFO again, its pipe filled up to the last byte: not even the
+# first line can be written, so the run is refused before it starts.
+python3 -c 'import os,sys
+fd = os.open(sys.argv[1], os.O_WRONLY | os.O_NONBLOCK)
+try:
+    while True: os.write(fd, b"#" * 4096)
+except BlockingIOError: pass
+try:
+    while True: os.write(fd, b"#")
+except BlockingIOError: pass' "$tmp/f" || fail "could not fill the FIFO"
 "$BIN" "${RUN[@]}" --ticks 100 --log-can "$tmp/f" >"$tmp/o" 2>"$tmp/e"; rc=$?
 [ $rc -eq 1 ] && grep -q "nothing could be written in 1000 ms" "$tmp/e" || { cat "$tmp/e"; fail "full FIFO: rc $rc"; }
 # A fresh one with --log-lossy-ok: the loss is reported, the exit status is 0.
