@@ -15,6 +15,7 @@
 #include "firmware/runtime/logger.hpp"
 #include "firmware/runtime/run_summary.hpp"
 #include "platform/output_file.hpp"
+#include "drill.hpp"
 #include "options.hpp"
 #include "recorder.hpp"
 #include "timing_run.hpp"
@@ -34,6 +35,10 @@ const char* const kSimNames[fw::kLogBusNames] = {"sim0", "sim1", "sim2", "sim3",
 int main(int argc, char** argv) {
   platform::captureStdoutErrors("omnileap-fw-sim");
   const fwrt::Cli cli("omnileap-fw-sim", argc, argv);
+  // First: a Ctrl-C / SIGTERM during the set-up also ends the run cleanly (the loop
+  // sees the flag before its first tick) instead of killing the process.
+  signal(SIGINT, onSignal);
+  signal(SIGTERM, onSignal);
   const SimOptions o = parseSimArgs(cli);
   const fwrt::RunOptions& ro = o.run;
   const bool timing = o.timing > 0;
@@ -58,10 +63,14 @@ int main(int argc, char** argv) {
   auto app = std::make_unique<fw::FirmwareApp>(buses, clocks.clock(), cfg);
 
   const bool paced = timing ? o.paced : !o.fast;
-  signal(SIGINT, onSignal);
-  signal(SIGTERM, onSignal);
   Recorder rec;
   const uint64_t ticks = rec.setUp(o, program, app.get(), rig.get(), &clocks.clock(), &g_stop);
+  auto drill = std::make_unique<Drill>();
+  if (o.faults.size() > 0) {
+    drill->faults = o.faults;
+    rig->emu.setCommandObserver(&Drill::onCommand, drill.get());
+    rec.drill = drill.get();
+  }
   auto run = std::make_unique<fwrt::ControlRun>();
   fwrt::configureControl(*run, cli.prog(), ro, *app, clocks.clock(), ticks, paced, &g_stop);
   run->hooks.after_tick = &Recorder::hook;
@@ -82,10 +91,11 @@ int main(int argc, char** argv) {
   if (ro.logging()) logger.stop();
 
   const int rc = fwrt::reportOutcome(cli.prog(), *app, !timing);
-  if (ro.logging()) fwrt::printLogCounts(logger, rings);
+  const int log_rc = ro.logging() ? fwrt::reportLogs(cli.prog(), logger, *app, ro.log_lossy_ok) : 0;
   if (!timing) {
+    if (drill->active()) drill->report(cli.prog(), *app);
     fwrt::printRunSummary(cli.prog(), *app, run->ran, wall_s, ro.tick_us > 0, ro.no_overrun_safe);
-    return platform::finishStdout(cli.prog(), rc);
+    return platform::finishStdout(cli.prog(), fwrt::combineExit(rc, log_rc));
   }
-  return platform::finishStdout(cli.prog(), host.report(*app, *run, clocks.name(), rc));
+  return platform::finishStdout(cli.prog(), fwrt::combineExit(host.report(*app, *run, clocks.name(), rc), log_rc));
 }
