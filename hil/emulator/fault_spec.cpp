@@ -1,4 +1,5 @@
 #include "hil/emulator/fault_spec.hpp"
+#include "platform/parse_number.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -39,25 +40,17 @@ bool setErr(char* err, size_t cap, const char* text, const char* fmt, ...) {
   return false;
 }
 
-// Whole string a decimal integer in [lo, hi].
+// The one strict number parser (platform/parse_number.hpp): the whole
+// string, base 10 / finite, in [lo, hi].
 bool parseInt(const char* v, long lo, long hi, long& out) {
-  if (!*v) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long x = std::strtol(v, &end, 10);
-  if (*end || errno || x < lo || x > hi) return false;
-  out = x;
+  long long x = 0;
+  if (platform::parseWhole(v, lo, hi, x) != platform::NumError::kOk) return false;
+  out = long(x);
   return true;
 }
 
-// Whole string a finite number in [lo, hi].
 bool parseReal(const char* v, double lo, double hi, double& out) {
-  if (!*v) return false;
-  char* end = nullptr;
-  const double x = std::strtod(v, &end);
-  if (*end || !std::isfinite(x) || x < lo || x > hi) return false;
-  out = x;
-  return true;
+  return platform::parseReal(v, lo, hi, out) == platform::NumError::kOk;
 }
 
 // "2.5s" / "300ms" -> ticks (1 ms each), in [0, 1e9] ticks; whole ticks only.
