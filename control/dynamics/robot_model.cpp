@@ -1,6 +1,7 @@
-// Construction of the tree from config::kRobot, tree kinematics, foot
-// Jacobians and the energy/momentum functions. The recursive algorithms
-// (CRBA, RNEA) live in tree_algorithms.cpp.
+// Construction of the tree from a config::Robot (config::kRobot by
+// default), tree kinematics, foot Jacobians and the energy/momentum
+// functions. The recursive algorithms (CRBA, RNEA) live in
+// tree_algorithms.cpp.
 #include "control/dynamics/robot_model.hpp"
 
 #include <cmath>
@@ -37,8 +38,9 @@ RigidInertia rotorInertia(const config::RotorParams& r, int axis_index, const Ve
 
 }  // namespace
 
-RobotModel::RobotModel() {
-  const config::Robot& R = config::kRobot;
+RobotModel::RobotModel() : RobotModel(config::kRobot) {}
+
+RobotModel::RobotModel(const config::Robot& R) {
   const auto& g = R.leg;
   gravity_ = R.gravity;
   const double spin = R.rotor.inertia_spin_z.m[2][2];

@@ -1,5 +1,6 @@
 // Rigid-body model of the whole Mini Cheetah: floating trunk + 4 legs x
-// (abad, hip, knee), built from config::kRobot.
+// (abad, hip, knee), built from config::kRobot (or from another robot's
+// parameters: the simulator builds its plant from a perturbed copy).
 //
 // Generalized velocity v = [omega_body(3); v_body(3); qd(12)], both base
 // parts in the BODY frame (v_body is the velocity of the body origin). The
@@ -66,6 +67,7 @@ struct TreeKinematics {
 class RobotModel {
  public:
   RobotModel();  // from config::kRobot
+  explicit RobotModel(const config::Robot& robot);
 
   void massMatrix(const RobotState& s, MatV& H) const;  // CRBA (incl. armature)
   void biasForces(const RobotState& s, VecV& c) const;  // RNEA with vdot = 0: Coriolis/centrifugal + gravity

@@ -9,7 +9,7 @@ Vec3 rollPitchYaw(const Mat3& R) {
   return Vec3(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
 }
 
-ClosedLoop::ClosedLoop(const SimConfig& cfg) : sim_(cfg) {
+ClosedLoop::ClosedLoop(const SimConfig& cfg, const config::Robot& robot) : sim_(cfg, robot) {
   for (int i = 0; i < kNumLegs; ++i) {
     rec_.foot_world[i].setZero();
     rec_.grf[i].setZero();

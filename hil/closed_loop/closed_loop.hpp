@@ -43,7 +43,9 @@ Vec3 rollPitchYaw(const Mat3& R);
 
 class ClosedLoop {
  public:
-  explicit ClosedLoop(const SimConfig& cfg = SimConfig{});
+  // The plant is `robot` with cfg (robot_draw.hpp perturbs both); the
+  // controller always runs on the build's config (config::kRobot).
+  explicit ClosedLoop(const SimConfig& cfg = SimConfig{}, const config::Robot& robot = config::kRobot);
   // Robot standing and settled at the world origin, controller in STAND.
   void resetStanding(double yaw = 0.0);
   bool command(const jump::JumpCommand& c) { return ctrl_.command(c); }

@@ -8,8 +8,7 @@ namespace {
 inline double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
 }  // namespace
 
-ActuatorParams actuatorParamsForJoint(int joint) {
-  const auto& r = config::kRobot;
+ActuatorParams actuatorParamsForJoint(int joint, const config::Robot& r) {
   const int k = joint % kJointsPerLeg;
   ActuatorParams a;
   a.gear_ratio = r.actuator.gear_ratio[k];
@@ -30,7 +29,7 @@ double motorOutputTorque(const ActuatorParams& a, double tau_cmd, double qd) {
   const double tau_motor = tau / a.gear_ratio;
   // Torque constant of the q-axis current of a 3-phase motor: 1.5 KT;
   // back-EMF line constant 2 KT (Cheetah-Software's convention for KT).
-  const double emf = 2.0 * a.motor_kt * a.gear_ratio * qd;
+  const double emf = 2.0 * a.motor_kt * a.kt_scale * a.gear_ratio * qd;
   const double v_needed = tau_motor / (1.5 * a.motor_kt) * a.resistance + emf;
   // Common case, the battery can drive the current: the request is met
   // exactly (up to the motor's own torque limit).

@@ -11,6 +11,12 @@
 //      sensor): -damping qd - dry tanh(qd / v_eps).
 // The torque the actuator reports is the output of 3 (what its current
 // sensor measures); the joint receives 3 + 4.
+//
+// kt_scale = true torque constant / the constant the motor board assumes
+// (1 on the nominal robot). The board turns the torque it is asked for into
+// a current with its nominal KT and reports current x nominal KT, so step 3
+// and the report are in nominal-KT units (the back-EMF uses the true KT);
+// the joint gets kt_scale times the reported torque (motorShaftTorque).
 #pragma once
 
 #include "interface/robot_io.hpp"
@@ -28,10 +34,12 @@ struct ActuatorParams {
   double dry_friction = 0.2;     // N m
   double dry_friction_velocity = 0.1;  // rad/s, smoothing of the sign
   bool voltage_limit = true;     // step 3 on/off
+  double kt_scale = 1.0;         // true / nominal torque constant (see above)
 };
 
-// Joint j (0..11) of the build's robot, friction smoothing from kSim.
-ActuatorParams actuatorParamsForJoint(int joint);
+// Joint j (0..11) of `robot` (the build's robot by default), friction
+// smoothing from kSim.
+ActuatorParams actuatorParamsForJoint(int joint, const config::Robot& robot = config::kRobot);
 
 // Step 1.
 inline double pdTorque(const JointCommand& c, double q, double qd) {
@@ -48,13 +56,16 @@ inline bool motorPassesThrough(const ActuatorParams& a, double tau_cmd, double q
   if (!(tau_cmd >= -a.tau_max && tau_cmd <= a.tau_max)) return false;
   if (!a.voltage_limit) return true;
   const double tau_motor = tau_cmd / a.gear_ratio;
-  const double v_needed = tau_motor / (1.5 * a.motor_kt) * a.resistance + 2.0 * a.motor_kt * a.gear_ratio * qd;
+  const double v_needed =
+      tau_motor / (1.5 * a.motor_kt) * a.resistance + 2.0 * a.motor_kt * a.kt_scale * a.gear_ratio * qd;
   return v_needed >= -a.battery_voltage && v_needed <= a.battery_voltage && tau_motor >= -a.motor_tau_max &&
          tau_motor <= a.motor_tau_max;
 }
 // The largest |torque| available at joint speed qd in the direction `sign`
 // (+1 or -1), i.e. motorOutputTorque(a, sign * huge, qd).
 double availableTorque(const ActuatorParams& a, double sign, double qd);
+// What the joint gets from the motor for a reported (nominal-KT) torque.
+inline double motorShaftTorque(const ActuatorParams& a, double tau_reported) { return a.kt_scale * tau_reported; }
 // Step 4 (always opposes qd; 0 at qd = 0).
 double jointFriction(const ActuatorParams& a, double qd);
 

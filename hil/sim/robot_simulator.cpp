@@ -19,8 +19,8 @@ bool commandFinite(const JointCommand& c) {
 // Knee joint in the body frame and its Jacobian w.r.t. (abad, hip, knee):
 // the hip joint sits at (0, side * abad_link, 0) from the abad joint, the
 // knee at hip_link below it along the thigh; the knee angle does not move it.
-void kneePositionAndJacobian(const kin::LegParams& lp, const JointTrig& trig, int leg, Vec3& p_b, Mat3& J) {
-  const auto& g = config::kRobot.leg;
+void kneePositionAndJacobian(const config::LegGeometry& g, const kin::LegParams& lp, const JointTrig& trig, int leg,
+                             Vec3& p_b, Mat3& J) {
   const double s0 = trig.s[3 * leg], c0 = trig.c[3 * leg];
   const double sh = trig.s[3 * leg + 1], ch = trig.c[3 * leg + 1];
   const double ux = g.hip_link * sh, uy = lp.side * g.abad_link, uz = -g.hip_link * ch;
@@ -36,6 +36,12 @@ void kneePositionAndJacobian(const kin::LegParams& lp, const JointTrig& trig, in
 // cos/sin the ABA also uses: one sincos per joint per physics step.
 void footPositionAndJacobian(const kin::LegParams& p, const JointTrig& trig, int leg, Vec3& pos, Mat3& J) {
   dyn::footPositionAndJacobian(p, dyn::legTrig(trig.c, trig.s, leg), pos, J);
+}
+
+// Whole-robot mass, summed as config::kTotalMass is (so the nominal robot
+// starts from exactly the same depth as before the plant took parameters).
+double robotMass(const config::Robot& r) {
+  return r.body.mass + kNumLegs * (r.abad.mass + r.hip.mass + r.knee.mass) + kNumJoints * r.rotor.mass;
 }
 
 // Solves H x = b for the symmetric positive definite mass matrix by an
@@ -68,16 +74,25 @@ void solveSpd(dyn::MatV& H, dyn::VecV& b) {
 
 }  // namespace
 
-RobotSimulator::RobotSimulator(const SimConfig& cfg) : cfg_(cfg), imu_model_(cfg.imu) {
+RobotSimulator::RobotSimulator(const SimConfig& cfg, const config::Robot& robot)
+    : cfg_(cfg),
+      robot_(robot),
+      model_(robot),
+      imu_model_(cfg.imu),
+      sensor_line_(cfg.sensor_delay_ticks),
+      command_line_(cfg.command_delay_ticks) {
   law_ = config::SimContactParams{cfg_.normal_stiffness, cfg_.normal_damping, cfg_.tangential_stiffness,
                                   cfg_.tangential_damping, cfg_.mu};
   if (!(cfg_.physics_dt > 0.0)) cfg_.physics_dt = config::kSim.physics_dt;
   if (cfg_.actuator_substeps < 1) cfg_.actuator_substeps = 1;
   for (int leg = 0; leg < kNumLegs; ++leg) legs_[leg] = kin::legParams(leg);
   for (int j = 0; j < kNumJoints; ++j) {
-    act_[j] = actuatorParamsForJoint(j);
+    act_[j] = actuatorParamsForJoint(j, robot_);
     act_[j].dry_friction_velocity = cfg_.dry_friction_velocity;
     act_[j].voltage_limit = cfg_.voltage_limit;
+    act_[j].kt_scale = cfg_.kt_scale[j];
+    act_[j].damping *= cfg_.joint_friction_scale[j];
+    act_[j].dry_friction *= cfg_.joint_friction_scale[j];
   }
   for (int j = 0; j < kNumJoints; ++j) {
     ActuatorLanes& al = act_lanes_[j / 4];
@@ -87,23 +102,24 @@ RobotSimulator::RobotSimulator(const SimConfig& cfg) : cfg_(cfg), imu_model_(cfg
     al.gear_ratio[l] = a.gear_ratio;
     al.kt15[l] = 1.5 * a.motor_kt;
     al.resistance[l] = a.resistance;
-    al.emf_per_qd[l] = 2.0 * a.motor_kt * a.gear_ratio;
+    al.emf_per_qd[l] = 2.0 * a.motor_kt * a.kt_scale * a.gear_ratio;
     al.battery_voltage[l] = a.battery_voltage;
     al.motor_tau_max[l] = a.motor_tau_max;
     al.damping[l] = a.damping;
     al.dry_friction[l] = a.dry_friction;
     al.dry_friction_velocity[l] = a.dry_friction_velocity;
+    al.kt_scale[l] = a.kt_scale;
   }
   // Corners of the trunk box: length 2 * abad x, width 2 * abad y, height 0.10
   // (Cheetah-Software's body box), centred on the body origin.
-  const auto& a = config::kRobot.leg.abad_location;
+  const auto& a = robot_.leg.abad_location;
   const double hz = 0.05;
   int k = 0;
   for (double sx : {1.0, -1.0})
     for (double sy : {1.0, -1.0})
       for (double sz : {1.0, -1.0}) trunk_points_[k++] = Vec3(sx * a.x, sy * a.y, sz * hz);
   trunk_reach_ = trunk_points_[0].norm();
-  knee_reach_ = config::kRobot.leg.abad_link + config::kRobot.leg.hip_link + cfg_.knee_radius;
+  knee_reach_ = robot_.leg.abad_link + robot_.leg.hip_link + cfg_.knee_radius;
   reset(dyn::RobotState{});
 }
 
@@ -125,6 +141,8 @@ void RobotSimulator::reset(const dyn::RobotState& s) {
   accel_world_.setZero();
   imu_model_.reset();
   imu_ = imu_model_.sample(state_.orientation, state_.omega_body, accel_world_);
+  command_line_.restart();
+  restartSensorLine();
 }
 
 void RobotSimulator::resetStanding(double yaw) {
@@ -138,9 +156,9 @@ void RobotSimulator::resetStanding(double yaw) {
   // Start at the static depth of a quarter of the weight per foot, so the
   // settling below only has to take up the joints' sag.
   const double depth = cfg_.contacts_enabled
-                           ? config::kSrb.mass * config::kRobot.gravity / (4.0 * cfg_.normal_stiffness)
+                           ? robotMass(robot_) * robot_.gravity / (4.0 * cfg_.normal_stiffness)
                            : 0.0;
-  s.position = Vec3(0.0, 0.0, -lowest + config::kRobot.leg.foot_radius - depth);
+  s.position = Vec3(0.0, 0.0, -lowest + robot_.leg.foot_radius - depth);
   reset(s);
   ActuatorCommand hold;
   for (int j = 0; j < kNumJoints; ++j) {
@@ -154,21 +172,24 @@ void RobotSimulator::resetStanding(double yaw) {
   report_.body_contact_since_reset = report_.body_contact;
   imu_model_.reset();
   imu_ = imu_model_.sample(state_.orientation, state_.omega_body, accel_world_);
+  restartSensorLine();
 }
 
 void RobotSimulator::step(const ActuatorCommand& cmd, double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) return;
   report_.body_contact = false;
+  const ActuatorCommand& acting = command_line_.push(cmd);
   if (!diverged_) {
     const int n = std::max(1, static_cast<int>(std::lround(dt / cfg_.physics_dt)));
     const double h = dt / n;
-    for (int i = 0; i < n; ++i) physicsStep(cmd, h);
+    for (int i = 0; i < n; ++i) physicsStep(acting, h);
     diverged_ = !(state_.qd.allFinite() && state_.v_body.allFinite() && state_.omega_body.allFinite() &&
                   state_.position.allFinite());
   }
   time_ += dt;
   report_.body_contact_since_reset = report_.body_contact_since_reset || report_.body_contact;
   imu_ = imu_model_.sample(state_.orientation, state_.omega_body, accel_world_);
+  sensor_line_.push(sample());
 }
 
 void RobotSimulator::computeActuators(const ActuatorCommand& cmd, double h) {
@@ -238,9 +259,9 @@ void RobotSimulator::computeActuators(const ActuatorCommand& cmd, double h) {
     // jointFriction, lane-wise (tanh by tanhLanes, ~1 ulp of std::tanh).
     if (cfg_.joint_friction) {
       const L fr = -al.damping * qd - al.dry_friction * tanhLanes(qd / al.dry_friction_velocity);
-      tau_applied_.segment<4>(b) = tau_measured_.segment<4>(b) + fr.matrix();
+      tau_applied_.segment<4>(b) = (al.kt_scale * tau).matrix() + fr.matrix();
     } else {
-      tau_applied_.segment<4>(b) = tau_measured_.segment<4>(b);
+      tau_applied_.segment<4>(b) = (al.kt_scale * tau).matrix();
     }
   }
 }
@@ -278,7 +299,7 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
       const Vec3 p_b = legs_[leg].abad_location + p_leg;
       const Vec3 v_b = state_.v_body + w.cross(p_b) + J * qd3;
       const ContactResult c = groundContact(law_, state_.position + R * p_b, R * v_b,
-                                            config::kRobot.leg.foot_radius, foot_state_[leg]);
+                                            robot_.leg.foot_radius, foot_state_[leg]);
       foot_force[leg] = c.force;
       report_.foot_in_contact[leg] = c.in_contact;
       report_.foot_sliding[leg] = c.sliding;
@@ -311,7 +332,7 @@ void RobotSimulator::physicsStep(const ActuatorCommand& cmd, double h) {
         const Vec3 qd3 = state_.qd.segment<3>(3 * leg);
         Vec3 p_b;
         Mat3 J;
-        kneePositionAndJacobian(legs_[leg], trig, leg, p_b, J);
+        kneePositionAndJacobian(robot_.leg, legs_[leg], trig, leg, p_b, J);
         const Vec3 p_w = state_.position + R * p_b;
         if (p_w.z() > cfg_.knee_radius && !knee_state_[leg].in_contact) continue;
         const Vec3 v_w = R * (state_.v_body + w.cross(p_b) + J * qd3);
@@ -362,14 +383,20 @@ void RobotSimulator::footPositionsWorld(Vec3 p[kNumLegs]) const {
   }
 }
 
-SensorData RobotSimulator::sensors() const {
+SensorData RobotSimulator::sample() const {
   SensorData d;
   d.time = time_;
   d.joints.q = state_.q;
   d.joints.qd = state_.qd;
   d.joints.tau = tau_measured_;
   d.imu = imu_;
+  if (cfg_.quantize_joint_sensors) quantizer_.apply(d.joints);
   return d;
+}
+
+void RobotSimulator::restartSensorLine() {
+  sensor_line_.restart();
+  sensor_line_.push(sample());
 }
 
 }  // namespace omnileap::hil

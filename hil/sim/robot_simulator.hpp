@@ -10,6 +10,11 @@
 //      motion inside the step and applies the mean (actuator_model.hpp),
 //   3. solves the forward dynamics (ABA) and integrates with semi-implicit
 //      Euler (hil/model/articulated_body.hpp).
+// The plant can differ from the robot the controller is configured for:
+// the model is built from the config::Robot passed in (a perturbed copy of
+// config::kRobot in the randomised sweeps, hil/closed_loop/robot_draw.hpp),
+// and SimConfig adds per-joint torque-constant and friction factors, sensor
+// and command latency in whole ticks and the joints' CAN-reply quantisation.
 // No heap, no exceptions; same inputs give bit-identical outputs.
 #pragma once
 
@@ -20,7 +25,9 @@
 #include "hil/model/articulated_body_legs.hpp"
 #include "hil/sim/actuator_model.hpp"
 #include "hil/sim/contact_model.hpp"
+#include "hil/sim/delay_line.hpp"
 #include "hil/sim/imu_model.hpp"
+#include "hil/sim/joint_reply_quantizer.hpp"
 
 namespace omnileap::hil {
 
@@ -41,6 +48,18 @@ struct SimConfig {
   bool joint_friction = true;          // damping + dry friction of kRobot.actuator
   bool voltage_limit = true;           // battery torque-speed limit
   double dry_friction_velocity = config::kSim.dry_friction_velocity;
+  // Per joint: true / nominal motor torque constant (actuator_model.hpp) and
+  // a factor on the joint's damping and dry friction. 1 = the config's robot.
+  Vec12 kt_scale = Vec12::Ones();
+  Vec12 joint_friction_scale = Vec12::Ones();
+  // Latency in whole step() calls (ticks), 0..kMaxDelayTicks: sensors()
+  // returns the sample taken sensor_delay_ticks steps ago, and a command
+  // acts command_delay_ticks steps after the step() it was given to.
+  int sensor_delay_ticks = 0;
+  int command_delay_ticks = 0;
+  // sensors().joints as the actuators' CAN replies carry them
+  // (joint_reply_quantizer.hpp); false: exact.
+  bool quantize_joint_sensors = false;
   // resetStanding().
   double stand_kp = config::kSim.stand_kp;
   double stand_kd = config::kSim.stand_kd;
@@ -67,7 +86,9 @@ struct ContactReport {
 
 class RobotSimulator {
  public:
-  explicit RobotSimulator(const SimConfig& cfg = SimConfig{});
+  // The plant is `robot` (masses, inertias, geometry, foot radius,
+  // actuators); the controller's config::kRobot is not touched.
+  explicit RobotSimulator(const SimConfig& cfg = SimConfig{}, const config::Robot& robot = config::kRobot);
 
   void reset(const dyn::RobotState& s);   // place the robot; time = 0
   // Standing posture (0, -0.8, 1.6), feet on the ground, then settled for
@@ -77,24 +98,32 @@ class RobotSimulator {
   // a non-finite field is treated as all-zero (motor off) for that joint.
   void step(const ActuatorCommand& cmd, double dt);
 
-  SensorData sensors() const;                       // joint q, qd, measured tau; IMU
+  // Joint q, qd, measured tau; IMU; the time they were taken (with sensor
+  // latency k: the sample of k steps ago).
+  SensorData sensors() const { return sensor_line_.out(); }
   const dyn::RobotState& truth() const { return state_; }  // for logging/scoring only
   const ContactReport& contacts() const { return report_; }
   double time() const { return time_; }
   const SimConfig& config() const { return cfg_; }
   const dyn::RobotModel& model() const { return model_; }
+  const config::Robot& robot() const { return robot_; }
   // World positions of the four feet at the current state (truth, for
   // logging): the closed-form leg kinematics on the joint cos/sin the next
   // physics step uses anyway, so no extra sincos. Equals
   // model().footPositionsWorld(truth()) to rounding.
   void footPositionsWorld(Vec3 p[kNumLegs]) const;
   // Joint torque applied in the last physics step (motor output + friction).
+  // The command acted on in the last step() is appliedCommand() (= the
+  // command given command_delay_ticks steps earlier).
+  const ActuatorCommand& appliedCommand() const { return command_line_.out(); }
   const Vec12& appliedJointTorque() const { return tau_applied_; }
   // True once the state stopped being finite (the integration blew up);
   // from then on step() only advances the time.
   bool diverged() const { return diverged_; }
 
  private:
+  SensorData sample() const;     // the sensors at the current state
+  void restartSensorLine();      // history = the current sample
   void physicsStep(const ActuatorCommand& cmd, double h);
   void computeActuators(const ActuatorCommand& cmd, double h);
   // Adds the generalized force of a world-frame force f at body point p_b
@@ -103,6 +132,7 @@ class RobotSimulator {
                      dyn::VecV& gen) const;
 
   SimConfig cfg_;
+  config::Robot robot_;
   config::SimContactParams law_;
   dyn::RobotModel model_;
   LegBatchAba aba_{model_};  // the model's lane constants for the four-legs-at-once ABA
@@ -111,7 +141,7 @@ class RobotSimulator {
   // act_ of joints 4i..4i+3 as SIMD lanes (computeActuators).
   struct ActuatorLanes {
     Eigen::Array<double, 4, 1> tau_max, gear_ratio, kt15, resistance, emf_per_qd, battery_voltage, motor_tau_max,
-        damping, dry_friction, dry_friction_velocity;
+        damping, dry_friction, dry_friction_velocity, kt_scale;
   };
   ActuatorLanes act_lanes_[kNumJoints / 4];
   Vec3 trunk_points_[kNumTrunkPoints];
@@ -132,6 +162,9 @@ class RobotSimulator {
   Vec3 accel_world_ = Vec3::Zero();
   ImuModel imu_model_;
   ImuSample imu_;
+  JointReplyQuantizer quantizer_;
+  DelayLine<SensorData> sensor_line_;
+  DelayLine<ActuatorCommand> command_line_;
 };
 
 }  // namespace omnileap::hil

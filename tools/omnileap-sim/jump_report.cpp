@@ -36,6 +36,42 @@ void printSuccessLine(const std::vector<NamedResult>& results) {
   std::printf("%d of %zu jumps succeeded\n", ok, results.size());
 }
 
+namespace {
+
+void writeArray(FILE* f, const char* name, const double* v, int n, const char* fmt) {
+  std::fprintf(f, "\"%s\": [", name);
+  for (int i = 0; i < n; ++i) {
+    if (i) std::fprintf(f, ", ");
+    std::fprintf(f, fmt, v[i]);
+  }
+  std::fprintf(f, "]");
+}
+
+// Every parameter of the draw, at full precision (%.17g), so the plant can
+// be rebuilt from the JSON alone; --replay-draw rebuilds it from seed+index.
+void writeDraw(FILE* f, const hil::RobotDraw& d) {
+  std::fprintf(f, "   \"draw\": {\"seed\": %llu, \"index\": %llu, \"randomized\": %s,\n",
+               (unsigned long long)d.seed, (unsigned long long)d.index, d.randomized ? "true" : "false");
+  std::fprintf(f, "     \"direction_rad\": %.17g, \"distance_m\": %.17g, \"yaw_rad\": %.17g,\n", d.direction_rad,
+               d.distance_m, d.yaw_rad);
+  std::fprintf(f, "     \"mu\": %.17g, \"normal_stiffness\": %.17g, \"normal_damping\": %.17g, \"foot_radius\": %.17g,\n",
+               d.mu, d.normal_stiffness, d.normal_damping, d.foot_radius);
+  std::fprintf(f, "     \"mass_scale\": %.17g, ", d.mass_scale);
+  writeArray(f, "com_offset", d.com_offset, 3, "%.17g");
+  std::fprintf(f, ", ");
+  writeArray(f, "inertia_scale_body_abad_hip_knee_rotor", d.inertia_scale, hil::kNumInertiaLinks, "%.17g");
+  std::fprintf(f, ",\n     ");
+  writeArray(f, "kt_scale", d.kt_scale, kNumJoints, "%.17g");
+  std::fprintf(f, ",\n     ");
+  writeArray(f, "joint_friction_scale", d.joint_friction_scale, kNumJoints, "%.17g");
+  std::fprintf(f, ",\n     \"sensor_delay_ticks\": %d, \"command_delay_ticks\": %d, \"gyro_noise_std\": %.17g, "
+               "\"accel_noise_std\": %.17g, \"imu_seed\": %llu, \"quantize_joint_sensors\": %s},\n",
+               d.sensor_delay_ticks, d.command_delay_ticks, d.gyro_noise_std, d.accel_noise_std,
+               (unsigned long long)d.imu_seed, d.quantize_joint_sensors ? "true" : "false");
+}
+
+}  // namespace
+
 bool writeJson(const std::string& path, const std::vector<NamedResult>& results) {
   FILE* f = std::fopen(path.c_str(), "w");
   if (!f) return false;
@@ -51,6 +87,7 @@ bool writeJson(const std::string& path, const std::vector<NamedResult>& results)
                  r.commanded.z());
     std::fprintf(f, "   \"achieved\": {\"x\": %.5f, \"y\": %.5f, \"yaw\": %.5f},\n", r.achieved.x(), r.achieved.y(),
                  r.achieved.z());
+    if (n.has_draw) writeDraw(f, n.draw);
     std::fprintf(f, "   \"error_rel\": %.4f, \"success\": %s, \"clamped\": %s,\n", relativeError(r),
                  r.success ? "true" : "false", r.clamped ? "true" : "false");
     std::fprintf(f, "   \"takeoff_time_s\": %.4f, \"pushoff_s\": %.4f, \"flight_s\": %.4f, \"apex_m\": %.4f, \"apex_abs_m\": %.4f,\n",

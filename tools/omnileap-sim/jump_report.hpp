@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "hil/closed_loop/jump_trial.hpp"
+#include "hil/closed_loop/robot_draw.hpp"
 
 namespace omnileap::simtool {
 
@@ -12,6 +13,8 @@ struct NamedResult {
   std::string direction;   // "front", ... or the angle in degrees
   double direction_deg = 0;
   hil::JumpResult r;
+  bool has_draw = false;   // a randomised plant (--randomize, --replay-draw)
+  hil::RobotDraw draw;
 };
 
 // The per-jump table, a note on its fric_marg column, then printSuccessLine.

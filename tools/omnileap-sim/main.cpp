@@ -7,13 +7,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "hil/closed_loop/draw_trial.hpp"
 #include "hil/closed_loop/jump_trial.hpp"
 #include "jump_report.hpp"
 #include "plots.hpp"
+#include "sweep_summary.hpp"
 #include "tick_log.hpp"
 
 using namespace omnileap;
@@ -35,10 +38,21 @@ modes:
                                       front, left, back, right (0.15 m each)
   --sweep N [--seed S]                N random jump commands across Table I's reach;
                                       prints success rate and error statistics
+  --sweep N --randomize [--seed S]    the same on N randomised robots: each jump on a
+                                      plant drawn from (S, jump index): foot radius,
+                                      ground friction/stiffness/damping, mass, CoM,
+                                      inertias, torque constants, joint friction,
+                                      latency, IMU noise, encoder quantisation (see
+                                      hil/sim/README.md); the command (direction,
+                                      distance, yaw) is drawn too; the controller is
+                                      the nominal one. Progress every 50 jumps.
+  --replay-draw K [--seed S]          draw K of that randomised sweep alone: same
+                                      plant, same command, same result
 
 options:
   --json FILE     write one JSON object per jump (array)
   --csv FILE      1 kHz log (default build/sim/omnileap-sim.csv; sweeps: none)
+                  (the JSON of a randomised jump holds every drawn parameter)
   --plots DIR     PNG plots with gnuplot (default build/sim); --no-plots to skip
   --quiet         no per-jump table
   --help          this text
@@ -108,9 +122,9 @@ std::string dirOf(const std::string& p) {
 
 int main(int argc, char** argv) {
   std::string mode, seq, json, csv = "build/sim/omnileap-sim.csv", plots = "build/sim";
-  bool no_plots = false, quiet = false, csv_given = false;
+  bool no_plots = false, quiet = false, csv_given = false, randomize = false;
   double jdir = 0, jdist = 0, jyaw = 0, seq_dist = 0.15;
-  int count = 5, sweep_n = 0;
+  int count = 5, sweep_n = 0, replay_k = -1;
   unsigned seed = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -142,6 +156,13 @@ int main(int argc, char** argv) {
       const double c = number(next("N"), "sweep count");
       if (c < 1 || c != std::floor(c)) die("--sweep takes a whole number >= 1");
       sweep_n = int(c);
+    } else if (a == "--randomize") {
+      randomize = true;
+    } else if (a == "--replay-draw") {
+      mode = "replay";
+      const double c = number(next("K"), "draw index");
+      if (c < 0 || c > 1e9 || c != std::floor(c)) die("--replay-draw takes a whole number from 0 to 1e9");
+      replay_k = int(c);
     } else if (a == "--seed") {
       seed = unsigned(number(next("S"), "seed"));
     } else if (a == "--json") {
@@ -159,7 +180,9 @@ int main(int argc, char** argv) {
       die("unknown argument '" + a + "'");
     }
   }
-  if (mode.empty()) die("choose --jump, --sequence or --sweep");
+  if (mode.empty()) die("choose --jump, --sequence, --sweep or --replay-draw");
+  if (randomize && mode != "sweep") die("--randomize goes with --sweep (--replay-draw is always randomised)");
+  const bool drawn = (mode == "sweep" && randomize) || mode == "replay";
 
   // The plan of jumps.
   std::vector<NamedResult> plan;
@@ -180,6 +203,21 @@ int main(int argc, char** argv) {
   } else if (mode == "sequence") {
     const Dir cyc[4] = {kEight[0], kEight[2], kEight[1], kEight[3]};
     for (int k = 0; k < count; ++k) add(cyc[k % 4].name, cyc[k % 4].deg, seq_dist, 0);
+  } else if (drawn) {
+    // Each jump's plant and command from (seed, index) alone.
+    const int k0 = mode == "replay" ? replay_k : 0, k1 = mode == "replay" ? replay_k + 1 : sweep_n;
+    for (int k = k0; k < k1; ++k) {
+      NamedResult n;
+      n.has_draw = true;
+      n.draw = hil::drawRobot(seed, uint64_t(k));
+      n.direction_deg = n.draw.direction_rad * 180.0 / M_PI;
+      char b[48];
+      std::snprintf(b, sizeof b, "#%d %.1f deg", k, n.direction_deg);
+      n.direction = b;
+      n.r.command = hil::drawCommand(n.draw);
+      checkReach(n.direction_deg, n.draw.distance_m, n.draw.yaw_rad * 180.0 / M_PI);
+      plan.push_back(n);
+    }
   } else {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> ang(-180, 180), u(0.0, 1.0);
@@ -198,17 +236,35 @@ int main(int argc, char** argv) {
   static hil::ClosedLoop loop;
   simtool::CsvTickLog log;
   const bool want_csv = mode != "sweep" || csv_given;
+  // A randomised jump gets a fresh closed loop on its own plant (nothing
+  // carries over, so --replay-draw reproduces it bit for bit).
+  std::unique_ptr<hil::ClosedLoop> drawn_loop;
   if (want_csv) {
     mkdirs(dirOf(csv));
     if (!log.open(csv)) die("cannot write " + csv);
     loop.setObserver(&log);
   }
-  loop.resetStanding();
+  if (!drawn) loop.resetStanding();
   const bool reset_each = (mode == "sequence" && seq == "eight") || mode == "sweep";
   double first_landing = 0.0;
   const auto wall0 = std::chrono::steady_clock::now();
   double sim_time = 0.0;
   for (size_t k = 0; k < plan.size(); ++k) {
+    if (plan[k].has_draw) {
+      const hil::RobotDraw& d = plan[k].draw;
+      if (k > 0) log.setTimeOffset(sim_time);
+      drawn_loop = std::make_unique<hil::ClosedLoop>(hil::plantSimConfig(d), hil::plantRobot(d));
+      if (want_csv) drawn_loop->setObserver(&log);
+      plan[k].r = hil::runDrawTrial(*drawn_loop, d);
+      if (k == 0) first_landing = drawn_loop->controller().status().t_landing;
+      sim_time += drawn_loop->time();
+      if ((k + 1) % 50 == 0 || k + 1 == plan.size()) {
+        int ok = 0;
+        for (size_t i = 0; i <= k; ++i) ok += plan[i].r.success;
+        std::fprintf(stderr, "  sweep %zu/%zu  success %d (%.1f%%)\n", k + 1, plan.size(), ok, 100.0 * ok / double(k + 1));
+      }
+      continue;
+    }
     if (k > 0 && (reset_each || !plan[k - 1].r.success)) {
       sim_time += loop.time();
       log.setTimeOffset(sim_time);
@@ -226,9 +282,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "\r  sweep %zu/%zu  success %d (%.0f%%)   ", k + 1, plan.size(), ok, 100.0 * ok / double(k + 1));
     }
   }
-  sim_time += loop.time();
+  if (!drawn) sim_time += loop.time();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  if (mode == "sweep") std::fprintf(stderr, "\n");
+  if (mode == "sweep" && !drawn) std::fprintf(stderr, "\n");
   log.close();
 
   if (!quiet) simtool::printTable(plan);
@@ -241,25 +297,8 @@ int main(int argc, char** argv) {
   if (want_csv)
     std::printf("; with the 1 kHz CSV log (%.2f s) %.2f s = %.0fx; plots not included", log.seconds(), wall, sim_time / wall);
   std::printf("\n");
-  if (mode == "sweep") {
-    std::vector<double> errs;
-    int ok = 0;
-    for (const auto& n : plan) {
-      ok += n.r.success;
-      if (n.r.success) errs.push_back(simtool::relativeError(n.r));
-    }
-    std::sort(errs.begin(), errs.end());
-    double cmd_ratio = 0.0, applied_ratio = 0.0;
-    for (const auto& n : plan) {
-      cmd_ratio = std::max(cmd_ratio, n.r.max_commanded_ratio);
-      applied_ratio = std::max(applied_ratio, n.r.max_torque_ratio);
-    }
-    std::printf("sweep: %d of %zu succeeded (%.1f%%)", ok, plan.size(), 100.0 * ok / double(plan.size()));
-    if (!errs.empty())
-      std::printf("; landing error / distance over the successes: median %.1f%%, p90 %.1f%%, max %.1f%%",
-                  100 * errs[errs.size() / 2], 100 * errs[size_t(0.9 * double(errs.size() - 1))], 100 * errs.back());
-    std::printf("\nsweep: peak torque / limit over all jumps: commanded %.3f, applied %.3f\n", cmd_ratio, applied_ratio);
-  }
+  if (mode == "sweep") simtool::printSweepSummary(plan, drawn, seed);
+  if (mode == "replay") simtool::printDraw(plan[0].draw);
   if (!json.empty()) {
     mkdirs(dirOf(json));
     if (!simtool::writeJson(json, plan)) die("cannot write " + json);
