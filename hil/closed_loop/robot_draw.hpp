@@ -43,7 +43,7 @@ constexpr DrawRanges makeDrawRanges() {
   r.foot_radius = {0.0, 0.025};
   r.mu = {0.4, 1.0};
   r.normal_stiffness = {5.0e4, 5.0e5};
-  r.normal_damping = {40.0, 120.0};
+  r.normal_damping = {50.0, 250.0};
   r.mass_scale = {0.9, 1.1};
   r.com_offset = {-0.01, 0.01};
   r.inertia_scale = {0.8, 1.2};
