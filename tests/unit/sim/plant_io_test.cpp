@@ -131,11 +131,13 @@ TEST(JointQuantisation, DecodedValueIsTheLowerEndOfItsStepWithinHalfAStepOfTheMi
   EXPECT_GT(worst_v, 0.99);
   EXPECT_GT(worst_t, 0.99);
   // Beyond the torque field's range the reply carries the range end, as on
-  // the robot (a 26 N m knee reads 18 N m).
+  // the robot (with the Mini Cheetah protocol a 26 N m knee reads 18 N m).
   JointSensors big;
-  big.tau[2] = 26.0;
+  big.tau[2] = pr.t_max + 8.0;
+  big.tau[5] = pr.t_min - 8.0;
   qz.apply(big);
   EXPECT_DOUBLE_EQ(big.tau[2], pr.t_max);
+  EXPECT_DOUBLE_EQ(big.tau[5], pr.t_min);
 }
 
 TEST(JointQuantisation, SimulatorSensorsAreQuantisedAndTheTruthIsNot) {
