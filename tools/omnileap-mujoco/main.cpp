@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "firmware/runtime/cli.hpp"
+#include "platform/output_file.hpp"
 #include "mujoco_rig.hpp"
 #include "tools/omnileap-sim/jump_plan.hpp"
 #include "tools/omnileap-sim/jump_report.hpp"
@@ -70,6 +71,12 @@ exit status: 0 every jump succeeded, 1 at least one jump failed or MuJoCo
              not be written
 )";
 
+// An output that could not be written: the path and the OS error, exit 2.
+[[noreturn]] void outputFailed(const char* msg) {
+  std::fprintf(stderr, "omnileap-mujoco: %s\n", msg);
+  std::exit(2);
+}
+
 [[noreturn]] void die(const std::string& msg) {
   std::fprintf(stderr, "omnileap-mujoco: %s (try --help)\n", msg.c_str());
   std::exit(2);
@@ -99,6 +106,7 @@ std::string dirOf(const std::string& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  platform::captureStdoutErrors("omnileap-mujoco");
   const omnileap::fwrt::Cli cli("omnileap-mujoco", argc, argv);
   g_cli = &cli;
   std::string mode, seq, json, csv, mjcf_out;
@@ -155,11 +163,11 @@ int main(int argc, char** argv) {
   }
   if (!mjcf_out.empty()) {
     mkdirs(dirOf(mjcf_out));
-    FILE* f = std::fopen(mjcf_out.c_str(), "w");
-    if (!f) die("cannot write " + mjcf_out + ": " + std::strerror(errno));
+    platform::OutputFile mj;
+    if (!mj.open(mjcf_out.c_str())) outputFailed(mj.message());
     const std::string xml = mjtool::robotMjcf(opt);
-    const bool ok = std::fwrite(xml.data(), 1, xml.size(), f) == xml.size();
-    if (std::fclose(f) != 0 || !ok) die("cannot write " + mjcf_out + ": " + std::strerror(errno));
+    std::fwrite(xml.data(), 1, xml.size(), mj.stream());
+    if (!mj.commit()) outputFailed(mj.message());
     std::printf("MJCF: %s\n", mjcf_out.c_str());
     if (mode.empty()) return 0;
   }
@@ -207,9 +215,16 @@ int main(int argc, char** argv) {
   simtool::CsvTickLog log;
   if (!csv.empty()) {
     mkdirs(dirOf(csv));
-    if (!log.open(csv)) die("cannot write " + csv + ": " + std::strerror(errno));
+    if (!log.open(csv)) outputFailed(log.message());
     rig.setObserver(&log);
+  }  // Opened (under a temporary name) before the run, renamed into place only
+  // when completely written (platform::OutputFile).
+  platform::OutputFile json_out;
+  if (!json.empty()) {
+    mkdirs(dirOf(json));
+    if (!json_out.open(json.c_str())) outputFailed(json_out.message());
   }
+
   std::printf("MuJoCo %s, foot sphere %.3f m, friction %.2f, timestep %.1f ms\n", mj_versionString(),
               rig.plant().footRadius(), opt.mu, 1e3 * rig.plant().model()->opt.timestep);
   // As omnileap-sim: the eight directions and sweeps each start standing,
@@ -235,37 +250,28 @@ int main(int argc, char** argv) {
   sim_time += rig.time();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (mode == "sweep") std::fprintf(stderr, "\n");
-  log.close();
+  int rc_out = 0;  // 2 when an output could not be written
+  if (!csv.empty() && !log.close()) {
+    std::fprintf(stderr, "omnileap-mujoco: %s\n", log.message());
+    rc_out = 2;
+  }
 
   if (!quiet) simtool::printTable(plan);
   else simtool::printSuccessLine(plan);
   std::printf("simulated %.1f s in %.2f s wall = %.1fx real time\n", sim_time, wall, wall > 0 ? sim_time / wall : 0.0);
-  if (mode == "sweep") {
-    std::vector<double> errs;
-    int ok = 0;
-    for (const auto& n : plan) {
-      ok += n.r.success;
-      if (n.r.success) errs.push_back(simtool::relativeError(n.r));
+  if (mode == "sweep") simtool::printSweepSummary(plan, false, seed);
+  if (json_out.isOpen()) {
+    simtool::writeJson(json_out.stream(), plan);
+    if (json_out.commit()) {
+      std::printf("JSON: %s\n", json.c_str());
+    } else {
+      std::fprintf(stderr, "omnileap-mujoco: %s\n", json_out.message());
+      rc_out = 2;
     }
-    std::sort(errs.begin(), errs.end());
-    double cmd_ratio = 0.0, applied_ratio = 0.0;
-    for (const auto& n : plan) {
-      cmd_ratio = std::max(cmd_ratio, n.r.max_commanded_ratio);
-      applied_ratio = std::max(applied_ratio, n.r.max_torque_ratio);
-    }
-    std::printf("sweep: %d of %zu succeeded (%.1f%%)", ok, plan.size(), 100.0 * ok / double(plan.size()));
-    if (!errs.empty())
-      std::printf("; landing error / distance over the successes: median %.1f%%, p90 %.1f%%, max %.1f%%",
-                  100 * errs[errs.size() / 2], 100 * errs[size_t(0.9 * double(errs.size() - 1))], 100 * errs.back());
-    std::printf("\nsweep: peak torque / limit over all jumps: commanded %.3f, applied %.3f\n", cmd_ratio, applied_ratio);
   }
-  if (!json.empty()) {
-    mkdirs(dirOf(json));
-    if (!simtool::writeJson(json, plan)) die("cannot write " + json + ": " + std::strerror(errno));
-    std::printf("JSON: %s\n", json.c_str());
-  }
-  if (!csv.empty()) std::printf("CSV (1 kHz): %s\n", csv.c_str());
+  if (!csv.empty() && rc_out == 0) std::printf("CSV (1 kHz): %s\n", csv.c_str());
+  if (rc_out) return platform::finishStdout("omnileap-mujoco", rc_out);
   int ok = 0;
   for (const auto& n : plan) ok += n.r.success;
-  return ok == int(plan.size()) ? 0 : 1;
+  return platform::finishStdout("omnileap-mujoco", ok == int(plan.size()) ? 0 : 1);
 }

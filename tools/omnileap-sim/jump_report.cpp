@@ -45,6 +45,38 @@ std::string J(double v, int prec) {
   return b;
 }
 const char* B(bool b) { return b ? "true" : "false"; }
+void writeArray(FILE* f, const char* name, const double* v, int n, const char* fmt) {
+  std::fprintf(f, "\"%s\": [", name);
+  for (int i = 0; i < n; ++i) {
+    if (i) std::fprintf(f, ", ");
+    std::fprintf(f, fmt, v[i]);
+  }
+  std::fprintf(f, "]");
+}
+
+// Every parameter of the draw, at full precision (%.17g), so the plant can
+// be rebuilt from the JSON alone; --replay-draw rebuilds it from seed+index.
+void writeDraw(FILE* f, const hil::RobotDraw& d) {
+  std::fprintf(f, "   \"draw\": {\"seed\": %llu, \"index\": %llu, \"randomized\": %s,\n",
+               (unsigned long long)d.seed, (unsigned long long)d.index, d.randomized ? "true" : "false");
+  std::fprintf(f, "     \"direction_rad\": %.17g, \"distance_m\": %.17g, \"yaw_rad\": %.17g,\n", d.direction_rad,
+               d.distance_m, d.yaw_rad);
+  std::fprintf(f, "     \"mu\": %.17g, \"normal_stiffness\": %.17g, \"normal_damping\": %.17g, \"foot_radius\": %.17g,\n",
+               d.mu, d.normal_stiffness, d.normal_damping, d.foot_radius);
+  std::fprintf(f, "     \"mass_scale\": %.17g, ", d.mass_scale);
+  writeArray(f, "com_offset", d.com_offset, 3, "%.17g");
+  std::fprintf(f, ", ");
+  writeArray(f, "inertia_scale_body_abad_hip_knee_rotor", d.inertia_scale, hil::kNumInertiaLinks, "%.17g");
+  std::fprintf(f, ",\n     ");
+  writeArray(f, "kt_scale", d.kt_scale, kNumJoints, "%.17g");
+  std::fprintf(f, ",\n     ");
+  writeArray(f, "joint_friction_scale", d.joint_friction_scale, kNumJoints, "%.17g");
+  std::fprintf(f, ",\n     \"sensor_delay_ticks\": %d, \"command_delay_ticks\": %d, \"gyro_noise_std\": %.17g, "
+               "\"accel_noise_std\": %.17g, \"imu_seed\": %llu, \"quantize_joint_sensors\": %s},\n",
+               d.sensor_delay_ticks, d.command_delay_ticks, d.gyro_noise_std, d.accel_noise_std,
+               (unsigned long long)d.imu_seed, d.quantize_joint_sensors ? "true" : "false");
+}
+
 }  // namespace
 
 void writeJson(FILE* f, const std::vector<NamedResult>& results) {
@@ -60,6 +92,7 @@ void writeJson(FILE* f, const std::vector<NamedResult>& results) {
                  J(r.commanded.y(), 5).c_str(), J(r.commanded.z(), 5).c_str());
     std::fprintf(f, "   \"achieved\": {\"x\": %s, \"y\": %s, \"yaw\": %s},\n", J(r.achieved.x(), 5).c_str(),
                  J(r.achieved.y(), 5).c_str(), J(r.achieved.z(), 5).c_str());
+    if (n.has_draw) writeDraw(f, n.draw);
     std::fprintf(f, "   \"error_rel\": %s, \"success\": %s, \"clamped\": %s,\n", J(relativeError(r), 4).c_str(),
                  B(r.success), B(r.clamped));
     std::fprintf(f,
