@@ -17,6 +17,7 @@
 #include "mujoco_rig.hpp"
 #include "tools/omnileap-sim/jump_plan.hpp"
 #include "tools/omnileap-sim/jump_report.hpp"
+#include "tools/omnileap-sim/sweep_summary.hpp"
 #include "tools/omnileap-sim/tick_log.hpp"
 
 using namespace omnileap;

@@ -218,18 +218,17 @@ int main(int argc, char** argv) {
       std::snprintf(b, sizeof b, "#%d %.1f deg", k, n.direction_deg);
       n.direction = b;
       n.r.command = hil::drawCommand(n.draw);
-      checkReach(n.direction_deg, n.draw.distance_m, n.draw.yaw_rad * 180.0 / M_PI);
+      checkReach("--randomize", n.direction_deg, n.draw.distance_m, n.draw.yaw_rad * 180.0 / M_PI);
       plan.push_back(n);
     }
   } else {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> ang(-180, 180), u(0.0, 1.0);
+    simtool::SweepDraws draws(seed);  // omnileap-mujoco --sweep draws the same commands
     for (int k = 0; k < sweep_n; ++k) {
-      const double deg = ang(rng);
-      const double reach = jump::reachAlong(deg * M_PI / 180, config::kJump.takeoff_vz);
+      double deg = 0, dist = 0;
+      draws.next(deg, dist);
       char b[32];
       std::snprintf(b, sizeof b, "%.1f deg", deg);
-      add(b, deg, (0.1 + 0.9 * u(rng)) * reach, 0);
+      add(b, deg, dist, 0);
     }
   }
 
