@@ -9,6 +9,7 @@
 #   make clean        remove build/;  make distclean: also the download cache
 #   make CONFIG=<name>  choose a robot configuration from linker-free-config/
 #   V=1               show the full command lines
+#   make SANITIZE=1 test  the same tests under ASan + UBSan (own build folders)
 #
 # Two kinds of CPU target, never the build machine's own ("native"):
 #   HOST_MARCH   everything that runs on the build machine (tests, tools,
@@ -98,14 +99,26 @@ target_has_avx512 = $(shell $(CXX) $(1) -dM -E -x c++ /dev/null 2>/dev/null | gr
 AVX512_WORKAROUND := -include platform/compiler/gcc12_avx512_uninit.hpp
 ROBOT_WORKAROUND := $(if $(call target_has_avx512,$(ROBOT_MARCH)),$(AVX512_WORKAROUND))
 
+# SANITIZE=1: the check build (test groups and the tools the shell tests run)
+# under ASan + UBSan, in folders of its own ("<target>+asan-ubsan" objects,
+# build/test/<CONFIG>+asan-ubsan binaries), so it never mixes with normal
+# objects. UBSan's vptr check is off everywhere: it needs the RTTI of every
+# polymorphic class, and the no-heap folders are built without RTTI (with it
+# on, any test that touches their classes fails to link).
+SANITIZE ?=
+ifneq ($(filter-out 0,$(SANITIZE)),)
+SAN_KEY := +asan-ubsan
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined
+endif
+
 B := build
 OBJ_release := $(B)/obj/$(CONFIG)/$(HOST_KEY)/release
-OBJ_check := $(B)/obj/$(CONFIG)/$(HOST_KEY)/check
+OBJ_check := $(B)/obj/$(CONFIG)/$(HOST_KEY)$(SAN_KEY)/check
 OBJ_callgrind := $(B)/obj/$(CONFIG)/$(call target_key,$(CALLGRIND_MARCH))/callgrind
 OBJ_robot := $(B)/obj/$(CONFIG)/$(ROBOT_KEY)/robot
 MODES := release check callgrind robot
 BIN := $(B)/bin
-TESTBIN := $(B)/test/$(CONFIG)
+TESTBIN := $(B)/test/$(CONFIG)$(SAN_KEY)
 BENCHBIN := $(B)/bench/bin
 CALLGRINDBIN := $(B)/bench/callgrind-bin
 ROBOT_DIR := $(B)/robot/$(CONFIG)/$(ROBOT_CPU)
@@ -119,7 +132,7 @@ STRICT_FLAGS := -fno-exceptions -fno-rtti -fno-threadsafe-statics \
 # Tools and tests may allocate and throw (gtest does); warnings still errors.
 LOOSE_FLAGS := -Wall -Wextra -Wshadow -Werror
 MODE_FLAGS_release := -O3 $(HOST_MARCH) -DNDEBUG -g
-MODE_FLAGS_check := -O1 $(HOST_MARCH) -g -fno-omit-frame-pointer
+MODE_FLAGS_check := -O1 $(HOST_MARCH) -g -fno-omit-frame-pointer $(SAN_FLAGS)
 MODE_FLAGS_callgrind := -O2 $(CALLGRIND_MARCH) -DNDEBUG -g
 MODE_FLAGS_robot := -O3 $(ROBOT_MARCH) -DNDEBUG -g $(ROBOT_WORKAROUND)
 STRICT_DIRS := interface/% control/% drivers/% hil/% firmware/% platform/%
@@ -189,7 +202,7 @@ PROGRESS_TOTAL := $(shell mkdir -p $(B) && : > $(PROGRESS_FILE) && $(MAKE) -n --
 endif
 endif
 cxx_note = $(if $(filter-out 0,$(PROGRESS_TOTAL)),echo "[$$(flock $(PROGRESS_FILE) sh -c 'echo >> $(PROGRESS_FILE); wc -l < $(PROGRESS_FILE)')/$(PROGRESS_TOTAL)] CXX  $(1)",echo "  CXX  $(1)")
-mode_key = $(if $(filter robot,$(1)),$(ROBOT_KEY),$(if $(filter callgrind,$(1)),$(call target_key,$(CALLGRIND_MARCH)),$(HOST_KEY)))
+mode_key = $(if $(filter robot,$(1)),$(ROBOT_KEY),$(if $(filter callgrind,$(1)),$(call target_key,$(CALLGRIND_MARCH)),$(HOST_KEY)$(if $(filter check,$(1)),$(SAN_KEY))))
 # One pattern rule per build mode.
 define COMPILE_RULE
 $(OBJ_$(1))/%.o: %.cpp | $(DEPS_STAMP)
@@ -296,7 +309,7 @@ tests-build: $(TESTS) $(TEST_TOOLS) $(TEST_EXTRA_DEPS)
 
 test: tests-build
 	@$(MAKE) --no-print-directory CONFIG=$(SECOND_CONFIG) second-config-tests
-	@bash tests/run_tests.sh --config $(CONFIG) --second $(SECOND_CONFIG)
+	@bash tests/run_tests.sh --config $(CONFIG) --second $(SECOND_CONFIG) $(if $(SAN_KEY),--variant $(SAN_KEY))
 
 # Only the groups that check the configuration itself run under the second config.
 SECOND_CONFIG_GROUPS := config kinematics

@@ -15,7 +15,7 @@ const char* faultName(uint32_t bits) {
 }
 
 SafetySupervisor::SafetySupervisor(const config::SafetyParams& p, const config::JointLimits& lim)
-    : p_(p), lim_(lim), bounds_(safetyBounds(p, lim)) {
+    : p_(p), bounds_(safetyBounds(p, lim)) {
   omnileap::dampedCommand(out_, bounds_, p_.safe_kd);
 }
 

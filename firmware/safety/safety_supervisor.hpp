@@ -83,8 +83,7 @@ class SafetySupervisor {
   uint32_t faultsAndWhere(const IoHealth& h, bool controller_safe, int& joint, int& bus) const;
 
   config::SafetyParams p_;
-  config::JointLimits lim_;
-  CommandBounds bounds_;  // safetyBounds(p_, lim_), computed once
+  CommandBounds bounds_;  // safetyBounds(p_, the joint limits), computed once
   bool armed_ = false;
   int64_t arm_tick_ = 0;
   bool safe_ = false;

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Seeds the fuzz corpora with valid inputs of every kind: make_seeds.sh OUTDIR.
-# Existing files (inputs libFuzzer found) are kept.
+# Writes the hand-made fuzz seeds, valid inputs of every kind, into the
+# committed corpus: make_seeds.sh [OUTDIR] (default tests/fuzz/corpus).
+# Run it after changing a seed here and commit the files; the fuzz runs
+# (tests/fuzz/rules.mk) read the corpus and never write into it.
 set -eu
-out=${1:?usage: make_seeds.sh OUTDIR}
-mkdir -p "$out"/{candump_line,actuator,imu,slcan}
+out=${1:-$(dirname "$0")/corpus}
+mkdir -p "$out"/{candump_line,actuator,imu,slcan,receive_path}
 n=0
 seed() { # seed <target> <printf-format...>
   local t=$1; shift
@@ -33,3 +35,25 @@ for l in 't1238112233445566778' 'T1234567881122334455667788' 'r1230' 'R123456785
   seed slcan '%s' "$l"
 done
 seed slcan 't1232AABB\rz\r\a\rF04\rV1013\rT0000000100\rxx\r'
+# receive_path (fuzz_receive_path.cpp): records [bus + 5 kind][flags][8 data]
+# and tick ends [0xF0 | bits]. One healthy tick: the 12 motors' replies
+# (motor IDs 1-3 on buses 0-3, reply ID 0, DLC 6) and the IMU's three frames
+# (identity orientation, no rotation, 1 g up, sequence 5) on bus 4.
+good_tick() {
+  local b m
+  for b in 0 1 2 3; do
+    for m in 1 2 3; do printf "\\x0$b\\x06\\x0$m\\x80\\x00\\x80\\x08\\x00\\x00\\x00"; done
+  done
+  printf '\x13\x08\x7F\xFC\x00\x00\x00\x00\x00\x05'   # quaternion
+  printf '\x18\x07\x00\x00\x00\x00\x00\x00\x05\x00'   # gyro
+  printf '\x1D\x07\x00\x00\x00\x00\x08\x01\x05\x00'   # accel
+  printf '\xF0'
+}
+ticks() { local k; for ((k = 0; k < $1; ++k)); do good_tick; done; }
+n=$((n + 1)); ticks 3 >"$out/receive_path/seed$n"                                  # healthy
+n=$((n + 1)); { ticks 2; printf '\xF8'; ticks 1; printf '\xF2'; ticks 1; printf '\xF2'; } >"$out/receive_path/seed$n"  # watchdogs, recovery
+n=$((n + 1)); { ticks 1; good_tick | head -c -1  # the same tick, with a command of NaN, 1.8e308 and -inf fields
+  printf '\xF4\x03\x00\x00\x00\x00\x00\x00\x00\xF8\x7F\x07\xFF\xFF\xFF\xFF\xFF\xFF\xEF\x7F\x3B\x00\x00\x00\x00\x00\x00\xF0\xFF'
+  ticks 1; printf '\xF2'; } >"$out/receive_path/seed$n"
+n=$((n + 1)); { ticks 1; printf '\x1E\x08\x40\x00\x00\x00\x00\x00\x00\x00\xF0\xF2\x1E\x08\x00\x01\x00\x00\x00\x00\x00\x00'; ticks 1; printf '\xF2'; } >"$out/receive_path/seed$n"  # bus-off, restart
+n=$((n + 1)); { printf '\x23\x08\x11\x22\x33\x44\x12\x34\x05\x67\x27\x48\x11\x22\x33\x44\x12\x34\x56\x78\x00\x8F\x00\x00\x00\x00\x00\x00\x00\x00'; ticks 1; printf '\xF1'; } >"$out/receive_path/seed$n"  # foreign, extended, bad DLC; controller SAFE

@@ -1,0 +1,43 @@
+// A CanBus between the firmware and one in-process link that checks every
+// frame the firmware sends: a command frame must decode, for the motor it is
+// addressed to, to finite values inside the configured limits (with one
+// quantisation step of slack, because the encoder truncates). Counters,
+// state and last error mirror the wrapped bus, so RobotIo sees the link as
+// it is. Heap-free: it runs inside the soak's no-allocation window.
+#pragma once
+
+#include <cstdint>
+
+#include "drivers/actuator/actuator_bus_map.hpp"
+#include "drivers/can/can_bus.hpp"
+
+namespace omnileap::soak {
+
+class CheckedBus final : public can::CanBus {
+ public:
+  CheckedBus() = default;
+  ~CheckedBus() = default;
+  void attach(can::CanBus* inner, int bus_index, const actuator::ActuatorBusMap* map);
+
+  can::Status send(const can::CanFrame& f) override;
+  bool receive(can::CanFrame& f) override;
+  can::PollResult poll(int64_t now_ns, int64_t deadline_ns) override;
+  const char* name() const override { return inner_ ? inner_->name() : "checked:none"; }
+
+  uint64_t commandFrames() const { return commands_; }   // command frames checked
+  uint64_t specialFrames() const { return specials_; }   // enter/exit motor mode, set zero
+  uint64_t outOfLimit() const { return out_of_limit_; }  // command frames outside the limits
+  uint64_t foreignFrames() const { return foreign_; }    // sent to no mapped motor of this bus
+  uint64_t accepted() const { return accepted_; }        // frames the link accepted
+
+ private:
+  void mirror();
+  void check(const can::CanFrame& f);
+
+  can::CanBus* inner_ = nullptr;
+  int bus_ = 0;
+  const actuator::ActuatorBusMap* map_ = nullptr;
+  uint64_t commands_ = 0, specials_ = 0, out_of_limit_ = 0, foreign_ = 0, accepted_ = 0;
+};
+
+}  // namespace omnileap::soak

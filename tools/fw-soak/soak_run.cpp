@@ -1,0 +1,249 @@
+#include "soak_run.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <new>
+
+#include "drivers/actuator/actuator_protocol.hpp"
+#include "firmware/app/run_loop.hpp"
+
+namespace omnileap::soak {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kFloodPerTick = 400;
+}  // namespace
+
+const char* faultKindName(FaultKind k) {
+  switch (k) {
+    case FaultKind::kDropMotor: return "drop motor";
+    case FaultKind::kDropBus: return "drop bus";
+    case FaultKind::kCorrupt: return "corrupt replies";
+    case FaultKind::kImuStopped: return "IMU stopped";
+    case FaultKind::kImuNaN: return "IMU NaN";
+    case FaultKind::kImuSaturated: return "IMU saturated";
+    case FaultKind::kBusOff: return "bus-off";
+    case FaultKind::kForgedReply: return "forged reply q=+12.5";
+    case FaultKind::kFlood: return "flood 400/tick";
+    case FaultKind::kCount: break;
+  }
+  return "?";
+}
+
+SoakRun::SoakRun(const SoakOptions& o) : o_(o), rng_(o.seed), map_(config::kCanMap, config::kProtocol) {
+  for (int b = 0; b < fw::kIoBuses; ++b) {
+    checked_[b].attach(robot_.fw_side[b], b, &map_);
+    fw_buses_[b] = &checked_[b];
+  }
+  // A random program of 64 jumps, repeated: every direction, 0..0.2 m
+  // (inside the 0.27 m reach), -30..30 deg of yaw.
+  std::uniform_real_distribution<double> dir(-kPi, kPi), dist(0.0, 0.2), yaw(-kPi / 6, kPi / 6);
+  for (int i = 0; i < fw::kMaxProgram; ++i) cfg_.program.cmd[i] = jump::JumpCommand{dir(rng_), dist(rng_), yaw(rng_)};
+  cfg_.program.size = fw::kMaxProgram;
+  cfg_.program.repeat = true;
+  cfg_.program.dwell_s = 0.3;
+  cfg_.rings = nullptr;          // no traffic log: the soak is about the loop
+  cfg_.startup.hold_ticks = 5;   // the model starts standing (as omnileap-fw-sim --sim)
+  app_ = new (app_storage_) fw::FirmwareApp(fw_buses_, clock_, cfg_);
+}
+
+int64_t SoakRun::ticksIn(double lo_s, double hi_s) {
+  std::uniform_real_distribution<double> d(lo_s, hi_s);
+  return int64_t(std::llround(d(rng_) * 1000.0));
+}
+
+void SoakRun::run() {
+  fw::LoopHooks hooks;
+  hooks.after_tick = &SoakRun::afterTick;
+  hooks.ctx = this;
+  const uint64_t ticks = uint64_t(std::llround(o_.sim_seconds * 1000.0));
+  fig_.ticks = fw::runLoop(*app_, clock_, ticks, false, hooks);
+  finish();
+}
+
+void SoakRun::afterTick(void* self) { static_cast<SoakRun*>(self)->onTick(); }
+
+bool SoakRun::fellOver() const {
+  // Trunk or knee on the ground, or the body tilted beyond 45 degrees.
+  const Quat& q = robot_.sim.truth().orientation;
+  const double up_z = 1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y());
+  return robot_.sim.contacts().body_contact_since_reset || up_z < std::cos(kPi / 4);
+}
+
+void SoakRun::onTick() {
+  const int64_t tick = app_->tickIndex();
+  const bool safe = app_->supervisor().safe();
+  switch (stage_) {
+    case Stage::kStarting:
+      if (app_->mode() == fw::AppMode::kFailed) {  // the start-up refused the posture: stand it up, again
+        ++fig_.failed_startups;
+        ++fig_.model_resets;
+        robot_.sim.resetStanding();
+        app_->restart();
+        ++fig_.recoveries;
+      } else if (app_->mode() == fw::AppMode::kRun) {
+        stage_ = Stage::kHealthy;
+        next_fault_tick_ = tick + ticksIn(o_.gap_min_s, o_.gap_max_s);
+      }
+      break;
+    case Stage::kHealthy:
+      if (safe) {  // no fault injected: a jump went wrong
+        ++fig_.safe_entries;
+        ++fig_.unprovoked_safe;
+        stage_ = Stage::kSettling;
+        settle_until_ = tick + ticksIn(o_.settle_s, o_.settle_s);
+      } else if (tick >= next_fault_tick_) {
+        startFault(tick);
+      }
+      break;
+    case Stage::kFaulted:
+      if (safe && !fault_safe_) {
+        fault_safe_ = true;
+        ++fig_.safe_entries;
+        KindFigures& k = fig_.kind[int(fault_)];
+        const int64_t reaction = app_->supervisor().safeSinceTick() - fault_seen_tick_;
+        if (reaction > k.max_reaction_ticks) k.max_reaction_ticks = reaction;
+      }
+      if (tick >= fault_end_tick_) {
+        endFault();
+        if (fault_safe_) {
+          ++fig_.kind[int(fault_)].safe;
+          stage_ = Stage::kSettling;
+          settle_until_ = tick + ticksIn(o_.settle_s, o_.settle_s);
+        } else {
+          ++fig_.kind[int(fault_)].tolerated;
+          stage_ = Stage::kHealthy;
+          next_fault_tick_ = tick + ticksIn(o_.gap_min_s, o_.gap_max_s);
+        }
+      }
+      break;
+    case Stage::kSettling:
+      if (tick >= settle_until_) recover();
+      break;
+  }
+  if (stage_ == Stage::kFaulted) applyFault();
+  robot_.emu.tick(1e-3);
+  clock_.t += fw::kT.period_ns;
+}
+
+void SoakRun::startFault(int64_t tick) {
+  std::uniform_int_distribution<int> kind(0, kFaultKinds - 1), leg_bus(0, config::kNumCanBuses - 1),
+      any_bus(0, fw::kIoBuses - 1), joint(0, kNumJoints - 1);
+  fault_ = FaultKind(kind(rng_));
+  fault_bus_ = (fault_ == FaultKind::kBusOff || fault_ == FaultKind::kFlood) ? any_bus(rng_) : leg_bus(rng_);
+  fault_joint_ = joint(rng_);
+  fault_end_tick_ = tick + ticksIn(o_.fault_min_s, o_.fault_max_s);
+  fault_seen_tick_ = tick + 1;  // the firmware's next tick is the first that can see it
+  fault_safe_ = false;
+  ++fig_.faults;
+  ++fig_.kind[int(fault_)].injected;
+  stage_ = Stage::kFaulted;
+  hil::ActuatorEmulator& e = robot_.emu;
+  switch (fault_) {
+    case FaultKind::kDropMotor: e.setDropReplies(fault_joint_, true); break;
+    case FaultKind::kDropBus:
+      for (int j = 0; j < kNumJoints; ++j)
+        if (config::kCanMap.joint[j].bus == fault_bus_) e.setDropReplies(j, true);
+      break;
+    case FaultKind::kImuStopped: e.setImuFault(hil::ImuFault::kStopped); break;
+    case FaultKind::kImuNaN: e.setImuFault(hil::ImuFault::kNaN); break;
+    case FaultKind::kImuSaturated: e.setImuFault(hil::ImuFault::kSaturated); break;
+    case FaultKind::kBusOff: e.setBusOff(fault_bus_); break;
+    default: break;  // per tick (applyFault)
+  }
+}
+
+void SoakRun::applyFault() {
+  hil::ActuatorEmulator& e = robot_.emu;
+  if (fault_ == FaultKind::kCorrupt) {
+    e.corruptNextReplies(fault_bus_, 3);  // this tick's three replies of the bus
+  } else if (fault_ == FaultKind::kForgedReply) {
+    actuator::MotorReply r;
+    r.motor_id = uint8_t(config::kCanMap.joint[fault_joint_].motor_id);
+    r.position = config::kProtocol.p_max;
+    can::CanFrame f;
+    actuator::encodeReply(r, config::kProtocol, false, f);
+    e.injectFrame(config::kCanMap.joint[fault_joint_].bus, f);
+  } else if (fault_ == FaultKind::kFlood) {
+    can::CanFrame f;
+    f.id = 0x7F0u;
+    f.dlc = 8;
+    for (int i = 0; i < kFloodPerTick; ++i) e.injectFrame(fault_bus_, f);
+  }
+}
+
+void SoakRun::endFault() {
+  hil::ActuatorEmulator& e = robot_.emu;
+  for (int j = 0; j < kNumJoints; ++j) e.setDropReplies(j, false);
+  e.setImuFault(hil::ImuFault::kNone);
+  e.corruptNextReplies(fault_bus_, 0);
+  if (fault_ == FaultKind::kBusOff) e.clearBusOff(fault_bus_);
+}
+
+void SoakRun::recover() {
+  if (fellOver()) {
+    ++fig_.model_resets;
+    robot_.sim.resetStanding();
+  }
+  app_->restart();
+  ++fig_.recoveries;
+  stage_ = Stage::kStarting;
+}
+
+void SoakRun::finish() {
+  if (stage_ == Stage::kFaulted) endFault();
+  fw::AppStatus st;
+  app_->readStatus(st);
+  fig_.jumps_issued = uint64_t(app_->jumpsIssued());
+  fig_.jumps_landed = uint64_t(st.jumps_landed);
+  for (const CheckedBus& b : checked_) {
+    fig_.command_frames += b.commandFrames();
+    fig_.special_frames += b.specialFrames();
+    fig_.out_of_limit += b.outOfLimit();
+    fig_.foreign_frames += b.foreignFrames();
+    fig_.frames_sent += b.accepted();
+  }
+  checkCounters();
+}
+
+void SoakRun::checkCounters() {
+  auto fail = [this](const char* what) {
+    if (!fig_.counters_ok) return;
+    fig_.counters_ok = false;
+    std::snprintf(fig_.counters_error, sizeof fig_.counters_error, "%s", what);
+  };
+  // RobotIo: every received frame in exactly one class.
+  for (int b = 0; b < fw::kIoBuses; ++b) {
+    const fw::BusIoCounters& c = app_->io().counters(b);
+    if (c.rx_frames != c.replies + c.imu_frames + c.malformed + c.unknown + c.error_frames)
+      fail("RobotIo: received frames != replies + IMU + malformed + unknown + error frames");
+  }
+  // Every frame the links accepted from the firmware reached the emulator
+  // (or waits in the link): commands + specials + malformed + unknown + queued.
+  uint64_t at_model = uint64_t(robot_.emu.malformedFrames()) + robot_.emu.unknownFrames();
+  for (int j = 0; j < kNumJoints; ++j)
+    at_model += uint64_t(robot_.emu.counters(j).commands) + robot_.emu.counters(j).specials;
+  for (int b = 0; b < hil::kEmuBuses; ++b) at_model += robot_.link[b].b().pending();
+  fig_.frames_at_model = at_model;
+  if (at_model != fig_.frames_sent) fail("frames accepted from the firmware != frames at the model");
+  // The links' accepted frames are RobotIo's transmitted frames.
+  uint64_t tx = 0;
+  for (int b = 0; b < fw::kIoBuses; ++b) tx += app_->io().counters(b).tx_frames;
+  // (start-up specials go through sendSpecial, which RobotIo counts too)
+  if (tx != fig_.frames_sent) fail("RobotIo tx_frames != frames the links accepted");
+  // Faults: each one ended in the safe state or was tolerated (or is the last, cut by the end).
+  uint64_t injected = 0, settled = 0;
+  for (const KindFigures& k : fig_.kind) {
+    injected += k.injected;
+    settled += k.safe + k.tolerated;
+  }
+  if (injected != fig_.faults || settled + (stage_ == Stage::kFaulted ? 1 : 0) != fig_.faults)
+    fail("faults injected != faults that ended in the safe state or were tolerated");
+  // Each safe-state entry got one recovery command (but the last, if the run ended first).
+  const uint64_t pending = (stage_ == Stage::kSettling || (stage_ == Stage::kFaulted && fault_safe_)) ? 1 : 0;
+  if (fig_.recoveries != fig_.safe_entries - pending + fig_.failed_startups)
+    fail("recovery commands != safe-state entries + failed start-ups");
+  if (uint64_t(app_->restarts()) != fig_.recoveries) fail("FirmwareApp::restarts() != recovery commands");
+}
+
+}  // namespace omnileap::soak
