@@ -52,7 +52,7 @@ void CheckedBus::check(const can::CanFrame& f) {
 }
 
 can::Status CheckedBus::send(const can::CanFrame& f) {
-  check(f);
+  if (map_) check(f);
   const can::Status s = inner_->send(f);
   if (can::accepted(s)) ++accepted_;
   mirror();
@@ -61,6 +61,7 @@ can::Status CheckedBus::send(const can::CanFrame& f) {
 
 bool CheckedBus::receive(can::CanFrame& f) {
   const bool got = inner_->receive(f);
+  if (got) ++received_;
   mirror();
   return got;
 }

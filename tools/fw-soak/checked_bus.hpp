@@ -1,9 +1,10 @@
-// A CanBus between the firmware and one in-process link that checks every
-// frame the firmware sends: a command frame must decode, for the motor it is
-// addressed to, to finite values inside the configured limits (with one
-// quantisation step of slack, because the encoder truncates). Counters,
-// state and last error mirror the wrapped bus, so RobotIo sees the link as
-// it is. Heap-free: it runs inside the soak's no-allocation window.
+// A CanBus in front of one end of an in-process link that counts what passes
+// and, given the bus map (the firmware's end), checks every frame sent: a
+// command frame must decode, for the motor it is addressed to, to finite
+// values inside the configured limits (with one quantisation step of slack,
+// because the encoder truncates). Counters, state and last error mirror the
+// wrapped bus, so its user sees the link as it is. Heap-free: it runs inside
+// the soak's no-allocation window.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +18,7 @@ class CheckedBus final : public can::CanBus {
  public:
   CheckedBus() = default;
   ~CheckedBus() = default;
+  // map null: count only (the model's end).
   void attach(can::CanBus* inner, int bus_index, const actuator::ActuatorBusMap* map);
 
   can::Status send(const can::CanFrame& f) override;
@@ -29,6 +31,7 @@ class CheckedBus final : public can::CanBus {
   uint64_t outOfLimit() const { return out_of_limit_; }  // command frames outside the limits
   uint64_t foreignFrames() const { return foreign_; }    // sent to no mapped motor of this bus
   uint64_t accepted() const { return accepted_; }        // frames the link accepted
+  uint64_t received() const { return received_; }        // frames read from the link
 
  private:
   void mirror();
@@ -37,7 +40,7 @@ class CheckedBus final : public can::CanBus {
   can::CanBus* inner_ = nullptr;
   int bus_ = 0;
   const actuator::ActuatorBusMap* map_ = nullptr;
-  uint64_t commands_ = 0, specials_ = 0, out_of_limit_ = 0, foreign_ = 0, accepted_ = 0;
+  uint64_t commands_ = 0, specials_ = 0, out_of_limit_ = 0, foreign_ = 0, accepted_ = 0, received_ = 0;
 };
 
 }  // namespace omnileap::soak

@@ -1,5 +1,9 @@
 #include "soak_run.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <new>
@@ -13,6 +17,22 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kFloodPerTick = 400;
 }  // namespace
+
+long long residentBytes() {
+  const int fd = open("/proc/self/statm", O_RDONLY);
+  if (fd < 0) return -1;
+  char buf[128];
+  const ssize_t n = read(fd, buf, sizeof buf - 1);
+  close(fd);
+  if (n <= 0) return -1;
+  buf[n] = '\0';
+  // "size resident ...", in pages.
+  const char* p = buf;
+  while (*p && *p != ' ') ++p;
+  long long pages = 0;
+  for (++p; *p >= '0' && *p <= '9'; ++p) pages = pages * 10 + (*p - '0');
+  return pages * sysconf(_SC_PAGESIZE);
+}
 
 const char* faultKindName(FaultKind k) {
   switch (k) {
@@ -30,11 +50,19 @@ const char* faultKindName(FaultKind k) {
   return "?";
 }
 
-SoakRun::SoakRun(const SoakOptions& o) : o_(o), rng_(o.seed), map_(config::kCanMap, config::kProtocol) {
+SoakRun::SoakRun(const SoakOptions& o)
+    : o_(o),
+      rng_(o.seed),
+      map_(config::kCanMap, config::kProtocol),
+      fw_buses_{&checked_[0], &checked_[1], &checked_[2], &checked_[3], &checked_[4]},
+      model_buses_{&model_[0], &model_[1], &model_[2], &model_[3], &model_[4]},
+      emu_(sim_, model_buses_) {
+  static_assert(fw::kIoBuses == 5 && hil::kEmuBuses == 5, "five links");
   for (int b = 0; b < fw::kIoBuses; ++b) {
-    checked_[b].attach(robot_.fw_side[b], b, &map_);
-    fw_buses_[b] = &checked_[b];
+    checked_[b].attach(&link_[b].a(), b, &map_);
+    model_[b].attach(&link_[b].b(), b, nullptr);
   }
+  sim_.resetStanding();
   // A random program of 64 jumps, repeated: every direction, 0..0.2 m
   // (inside the 0.27 m reach), -30..30 deg of yaw.
   std::uniform_real_distribution<double> dir(-kPi, kPi), dist(0.0, 0.2), yaw(-kPi / 6, kPi / 6);
@@ -57,28 +85,31 @@ void SoakRun::run() {
   hooks.after_tick = &SoakRun::afterTick;
   hooks.ctx = this;
   const uint64_t ticks = uint64_t(std::llround(o_.sim_seconds * 1000.0));
+  warm_tick_ = std::llround(std::min(o_.warmup_s, o_.sim_seconds / 6.0) * 1000.0);
   fig_.ticks = fw::runLoop(*app_, clock_, ticks, false, hooks);
   finish();
 }
 
 void SoakRun::afterTick(void* self) { static_cast<SoakRun*>(self)->onTick(); }
 
-bool SoakRun::fellOver() const {
-  // Trunk or knee on the ground, or the body tilted beyond 45 degrees.
-  const Quat& q = robot_.sim.truth().orientation;
+bool SoakRun::tippedOver() const {
+  // The body's z axis more than 60 degrees from the vertical: no stand-up
+  // from there.
+  const Quat& q = sim_.truth().orientation;
   const double up_z = 1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y());
-  return robot_.sim.contacts().body_contact_since_reset || up_z < std::cos(kPi / 4);
+  return up_z < std::cos(kPi / 3);
 }
 
 void SoakRun::onTick() {
   const int64_t tick = app_->tickIndex();
+  if (tick == warm_tick_) fig_.rss_warm = residentBytes();
   const bool safe = app_->supervisor().safe();
   switch (stage_) {
     case Stage::kStarting:
       if (app_->mode() == fw::AppMode::kFailed) {  // the start-up refused the posture: stand it up, again
         ++fig_.failed_startups;
         ++fig_.model_resets;
-        robot_.sim.resetStanding();
+        sim_.resetStanding();
         app_->restart();
         ++fig_.recoveries;
       } else if (app_->mode() == fw::AppMode::kRun) {
@@ -122,7 +153,7 @@ void SoakRun::onTick() {
       break;
   }
   if (stage_ == Stage::kFaulted) applyFault();
-  robot_.emu.tick(1e-3);
+  emu_.tick(1e-3);
   clock_.t += fw::kT.period_ns;
 }
 
@@ -138,7 +169,7 @@ void SoakRun::startFault(int64_t tick) {
   ++fig_.faults;
   ++fig_.kind[int(fault_)].injected;
   stage_ = Stage::kFaulted;
-  hil::ActuatorEmulator& e = robot_.emu;
+  hil::ActuatorEmulator& e = emu_;
   switch (fault_) {
     case FaultKind::kDropMotor: e.setDropReplies(fault_joint_, true); break;
     case FaultKind::kDropBus:
@@ -148,13 +179,16 @@ void SoakRun::startFault(int64_t tick) {
     case FaultKind::kImuStopped: e.setImuFault(hil::ImuFault::kStopped); break;
     case FaultKind::kImuNaN: e.setImuFault(hil::ImuFault::kNaN); break;
     case FaultKind::kImuSaturated: e.setImuFault(hil::ImuFault::kSaturated); break;
-    case FaultKind::kBusOff: e.setBusOff(fault_bus_); break;
+    case FaultKind::kBusOff:
+      busoff_read0_ = model_[fault_bus_].received();
+      e.setBusOff(fault_bus_);
+      break;
     default: break;  // per tick (applyFault)
   }
 }
 
 void SoakRun::applyFault() {
-  hil::ActuatorEmulator& e = robot_.emu;
+  hil::ActuatorEmulator& e = emu_;
   if (fault_ == FaultKind::kCorrupt) {
     e.corruptNextReplies(fault_bus_, 3);  // this tick's three replies of the bus
   } else if (fault_ == FaultKind::kForgedReply) {
@@ -173,18 +207,23 @@ void SoakRun::applyFault() {
 }
 
 void SoakRun::endFault() {
-  hil::ActuatorEmulator& e = robot_.emu;
+  hil::ActuatorEmulator& e = emu_;
   for (int j = 0; j < kNumJoints; ++j) e.setDropReplies(j, false);
   e.setImuFault(hil::ImuFault::kNone);
   e.corruptNextReplies(fault_bus_, 0);
-  if (fault_ == FaultKind::kBusOff) e.clearBusOff(fault_bus_);
+  if (fault_ == FaultKind::kBusOff) {
+    fig_.busoff_discarded += model_[fault_bus_].received() - busoff_read0_;
+    e.clearBusOff(fault_bus_);
+  }
 }
 
 void SoakRun::recover() {
-  if (fellOver()) {
+  if (tippedOver()) {
     ++fig_.model_resets;
-    robot_.sim.resetStanding();
+    sim_.resetStanding();
   }
+  // The controller is reset when the start-up hands over: keep its count.
+  landed_before_ += uint64_t(app_->controller().status().jumps_landed);
   app_->restart();
   ++fig_.recoveries;
   stage_ = Stage::kStarting;
@@ -192,10 +231,8 @@ void SoakRun::recover() {
 
 void SoakRun::finish() {
   if (stage_ == Stage::kFaulted) endFault();
-  fw::AppStatus st;
-  app_->readStatus(st);
   fig_.jumps_issued = uint64_t(app_->jumpsIssued());
-  fig_.jumps_landed = uint64_t(st.jumps_landed);
+  fig_.jumps_landed = landed_before_ + uint64_t(app_->controller().status().jumps_landed);
   for (const CheckedBus& b : checked_) {
     fig_.command_frames += b.commandFrames();
     fig_.special_frames += b.specialFrames();
@@ -219,11 +256,12 @@ void SoakRun::checkCounters() {
       fail("RobotIo: received frames != replies + IMU + malformed + unknown + error frames");
   }
   // Every frame the links accepted from the firmware reached the emulator
-  // (or waits in the link): commands + specials + malformed + unknown + queued.
-  uint64_t at_model = uint64_t(robot_.emu.malformedFrames()) + robot_.emu.unknownFrames();
+  // (or waits in the link): commands + specials + malformed + unknown +
+  // dropped at a bus-off bus + queued.
+  uint64_t at_model = uint64_t(emu_.malformedFrames()) + emu_.unknownFrames() + fig_.busoff_discarded;
   for (int j = 0; j < kNumJoints; ++j)
-    at_model += uint64_t(robot_.emu.counters(j).commands) + robot_.emu.counters(j).specials;
-  for (int b = 0; b < hil::kEmuBuses; ++b) at_model += robot_.link[b].b().pending();
+    at_model += uint64_t(emu_.counters(j).commands) + emu_.counters(j).specials;
+  for (int b = 0; b < hil::kEmuBuses; ++b) at_model += link_[b].b().pending();
   fig_.frames_at_model = at_model;
   if (at_model != fig_.frames_sent) fail("frames accepted from the firmware != frames at the model");
   // The links' accepted frames are RobotIo's transmitted frames.

@@ -6,7 +6,8 @@
 // fault of the emulators' fault API is injected for a random time; when it
 // ends and the supervisor holds the safe state, the operator's command
 // (FirmwareApp::restart: the whole start-up sequence again) brings it back;
-// a model that fell over is stood up first and counted.
+// a start-up that refuses the posture (the model fell over) is retried after
+// the model was stood up, and counted.
 //
 // Checked on every frame and tick: each command frame on the wire decodes
 // inside the limits (CheckedBus). At the end: the counters of RobotIo, of the
@@ -19,7 +20,9 @@
 #include <random>
 
 #include "firmware/app/firmware_app.hpp"
-#include "hil/emulator/inproc_robot.hpp"
+#include "drivers/can/inproc_bus.hpp"
+#include "hil/emulator/actuator_emulator.hpp"
+#include "hil/sim/robot_simulator.hpp"
 #include "platform/clock.hpp"
 #include "checked_bus.hpp"
 
@@ -46,6 +49,7 @@ struct SoakOptions {
   double gap_min_s = 2.0, gap_max_s = 6.0;       // healthy running between faults
   double fault_min_s = 0.02, fault_max_s = 0.5;  // how long a fault lasts
   double settle_s = 0.5;                         // damped, before the recovery command
+  double warmup_s = 60.0;                        // resident memory is compared from here (at most a sixth of the run)
 };
 
 struct KindFigures {
@@ -64,12 +68,17 @@ struct SoakFigures {
   uint64_t unprovoked_safe = 0;   // of those, with no fault injected (a failed jump)
   uint64_t recoveries = 0;        // recovery commands (FirmwareApp::restart)
   uint64_t model_resets = 0;      // the model had fallen over and was stood up again
+  uint64_t busoff_discarded = 0;
+  long long rss_warm = -1;        // resident bytes after the warm-up (every code path run once)  // frames the model read and dropped while its bus was bus-off
   uint64_t failed_startups = 0;   // start-up sequences that refused the posture
   uint64_t command_frames = 0, special_frames = 0, out_of_limit = 0, foreign_frames = 0;
   uint64_t frames_sent = 0, frames_at_model = 0;  // accepted by the links / read or queued at the model
   bool counters_ok = true;
   char counters_error[160] = "";
 };
+
+// Resident set size of this process in bytes (open/read: no allocation); -1 if unknown.
+long long residentBytes();
 
 class SoakRun {
  public:
@@ -95,26 +104,34 @@ class SoakRun {
   void endFault();
   void recover();
   int64_t ticksIn(double lo_s, double hi_s);
-  bool fellOver() const;
+  bool tippedOver() const;
   void finish();
   void checkCounters();
 
   SoakOptions o_;
   std::mt19937_64 rng_;
-  hil::InProcRobot robot_;
+  // Firmware -> checked_[b] -> link_[b] -> model_[b] -> emulator.
+  can::InProcLink link_[fw::kIoBuses];
   actuator::ActuatorBusMap map_;
   CheckedBus checked_[fw::kIoBuses];
+  CheckedBus model_[hil::kEmuBuses];
   can::CanBus* fw_buses_[fw::kIoBuses];
+  can::CanBus* model_buses_[hil::kEmuBuses];
+  hil::RobotSimulator sim_;
+  hil::ActuatorEmulator emu_;
   StepClock clock_;
   fw::AppConfig cfg_;
   fw::FirmwareApp* app_ = nullptr;
   alignas(fw::FirmwareApp) unsigned char app_storage_[sizeof(fw::FirmwareApp)];
 
   Stage stage_ = Stage::kStarting;
+  int64_t warm_tick_ = 0;
   int64_t next_fault_tick_ = 0, fault_end_tick_ = 0, fault_seen_tick_ = 0, settle_until_ = 0;
   FaultKind fault_ = FaultKind::kDropMotor;
   int fault_bus_ = 0, fault_joint_ = 0;
   bool fault_safe_ = false;
+  uint64_t busoff_read0_ = 0;      // model_[fault_bus_].received() when the bus went bus-off
+  uint64_t landed_before_ = 0;     // jumps landed by the controller before its last reset
   SoakFigures fig_;
 };
 
