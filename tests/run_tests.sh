@@ -4,24 +4,32 @@
 #    (skipped cases are reported separately and do not count as passed);
 #  - the second configuration's binaries, with their config in the name;
 #  - shell tests tests/scripts/*.sh : each script counts once; exit 77 = skipped.
+# --variant SUFFIX runs the binaries of a variant build instead, whose
+# folders carry the suffix (make SANITIZE=1: build/test/<config>+asan-ubsan).
 set -u
 config=mini_cheetah
 second=""
+variant=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config=$2; shift 2 ;;
     --second) second=$2; shift 2 ;;
+    --variant) variant=$2; shift 2 ;;
     *) echo "run_tests.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
 cd "$(dirname "$0")/.." || exit 2
 passed=0; failed=0; skipped=0
 failures=()
-log_dir=build/test-logs
+log_dir=build/test-logs$variant
 mkdir -p "$log_dir"
 # The shell tests run the tools built from the check objects of this config.
-export OMNILEAP_BIN="$PWD/build/test/$config/bin"
+export OMNILEAP_BIN="$PWD/build/test/$config$variant/bin"
 export OMNILEAP_CONFIG="$config"
+export OMNILEAP_VARIANT="$variant"
+# Sanitizer reports name the source line; a UBSan finding stops the program.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 run_gtest() { # run_gtest <binary> <label>
   local bin=$1 label=$2 json="$log_dir/$2.json" log="$log_dir/$2.log"
@@ -60,14 +68,14 @@ PY
   if [ "$s" -gt 0 ]; then grep -h -A1 'Skipped' "$log" | grep -v '^--' | sed 's/^/    /' | head -6; fi
 }
 
-echo "== unit tests ($config)"
-for bin in build/test/"$config"/*; do
+echo "== unit tests ($config$variant)"
+for bin in build/test/"$config$variant"/*; do
   [ -x "$bin" ] && [ -f "$bin" ] || continue
   run_gtest "$bin" "$(basename "$bin")"
 done
-if [ -n "$second" ] && [ -d build/test/"$second" ]; then
-  echo "== unit tests under the second configuration ($second)"
-  for bin in build/test/"$second"/*; do
+if [ -n "$second" ] && [ -d build/test/"$second$variant" ]; then
+  echo "== unit tests under the second configuration ($second$variant)"
+  for bin in build/test/"$second$variant"/*; do
     [ -x "$bin" ] && [ -f "$bin" ] || continue
     run_gtest "$bin" "$(basename "$bin")@$second"
   done

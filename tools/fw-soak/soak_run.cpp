@@ -152,8 +152,11 @@ void SoakRun::onTick() {
       if (tick >= settle_until_) recover();
       break;
   }
-  if (stage_ == Stage::kFaulted) applyFault();
+  // The model's tick, then this tick's injected frames: they reach the
+  // firmware behind the model's own replies (a forged reply is the last
+  // word on its motor's position).
   emu_.tick(1e-3);
+  if (stage_ == Stage::kFaulted) applyFault();
   clock_.t += fw::kT.period_ns;
 }
 
@@ -179,6 +182,7 @@ void SoakRun::startFault(int64_t tick) {
     case FaultKind::kImuStopped: e.setImuFault(hil::ImuFault::kStopped); break;
     case FaultKind::kImuNaN: e.setImuFault(hil::ImuFault::kNaN); break;
     case FaultKind::kImuSaturated: e.setImuFault(hil::ImuFault::kSaturated); break;
+    case FaultKind::kCorrupt: e.corruptNextReplies(fault_bus_, 3); break;  // then every tick (applyFault)
     case FaultKind::kBusOff:
       busoff_read0_ = model_[fault_bus_].received();
       e.setBusOff(fault_bus_);
@@ -190,7 +194,7 @@ void SoakRun::startFault(int64_t tick) {
 void SoakRun::applyFault() {
   hil::ActuatorEmulator& e = emu_;
   if (fault_ == FaultKind::kCorrupt) {
-    e.corruptNextReplies(fault_bus_, 3);  // this tick's three replies of the bus
+    e.corruptNextReplies(fault_bus_, 3);  // the next tick's three replies of the bus
   } else if (fault_ == FaultKind::kForgedReply) {
     actuator::MotorReply r;
     r.motor_id = uint8_t(config::kCanMap.joint[fault_joint_].motor_id);
