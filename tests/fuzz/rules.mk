@@ -1,7 +1,7 @@
 # libFuzzer targets (clang++ 14, ASan + UBSan), built straight from the
 # driver and firmware sources with the strict flags (not from the g++ libraries).
 #   make fuzz        builds build/fuzz/<target> and runs each for FUZZ_RUNS (1,000,000) executions
-#   make fuzz-long   FUZZ_LONG_TOTAL (10^7) executions, shared evenly over the targets
+#   make fuzz-long   10^7 executions in total (FUZZ_LONG_RUNS_<target>: most on the fast parsers)
 #   make fuzz-smoke  runs each for ~3 s (tests/scripts/fuzz_smoke.sh, part of make test)
 #   make fuzz-build  only builds
 # Seeds: the committed corpus tests/fuzz/corpus/<target>/ (hand-made inputs of
@@ -12,7 +12,15 @@
 FUZZ_CXX ?= $(firstword $(shell command -v clang++-14 clang++ 2>/dev/null))
 FUZZ_DIR := $(B)/fuzz
 FUZZ_RUNS ?= 1000000
-FUZZ_LONG_TOTAL ?= 10000000
+FUZZ_LONG_TOTAL := 10000000
+# Executions per target in fuzz-long, summing to FUZZ_LONG_TOTAL: a parser
+# input costs microseconds, a receive-path input (up to ~27 ticks of five
+# buses, the supervisor and the wire check) a hundred times more.
+FUZZ_LONG_RUNS_candump_line ?= 3000000
+FUZZ_LONG_RUNS_actuator ?= 3000000
+FUZZ_LONG_RUNS_imu ?= 2000000
+FUZZ_LONG_RUNS_slcan ?= 1500000
+FUZZ_LONG_RUNS_receive_path ?= 500000
 FUZZ_SMOKE_SECONDS ?= 3
 # vptr off: it needs the RTTI of every polymorphic class, and the driver and
 # firmware folders are built without RTTI (a target that uses their classes
@@ -35,7 +43,6 @@ FUZZ_MAX_LEN := 512
 FUZZ_MAX_LEN_receive_path := 4096
 FUZZ_TARGETS := candump_line actuator imu $(if $(FUZZ_SRCS_slcan),slcan) receive_path
 FUZZ_BINS := $(addprefix $(FUZZ_DIR)/,$(FUZZ_TARGETS))
-FUZZ_LONG_RUNS := $(shell echo $$(( ($(FUZZ_LONG_TOTAL) + $(words $(FUZZ_TARGETS)) - 1) / $(words $(FUZZ_TARGETS)) )))
 
 # Driver and firmware sources: the no-heap folders' strict flags, under clang.
 $(FUZZ_DIR)/obj/drivers/%.o: drivers/%.cpp
@@ -81,7 +88,7 @@ fuzz: fuzz-build
 	$(if $(FUZZ_SRCS_slcan),,@echo "fuzz: drivers/slcan/slcan_codec.cpp not present, SLCAN target skipped")
 
 fuzz-long: fuzz-build
-	@set -e; $(foreach t,$(FUZZ_TARGETS),$(call fuzz_run,$(t),-runs=$(FUZZ_LONG_RUNS));)
+	@set -e; $(foreach t,$(FUZZ_TARGETS),$(call fuzz_run,$(t),-runs=$(FUZZ_LONG_RUNS_$(t)));)
 	@$(call fuzz_total,$(FUZZ_LONG_TOTAL))
 
 fuzz-smoke: fuzz-build
