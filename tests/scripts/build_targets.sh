@@ -8,7 +8,8 @@
 #    folders named for their flags; the robot binary goes to build/robot/,
 #    never over build/bin/omnileap-fw;
 #  - an AVX-512 robot target gets the GCC 12 header workaround, a robot
-#    target without AVX-512 does not, and host builds never do.
+#    target without AVX-512 does not, and host builds never do;
+#  - SANITIZE=1 objects and test binaries lie in their own folders.
 set -u
 # Run make as a fresh top-level build, not as part of the make that runs the tests.
 unset MAKEFLAGS MFLAGS MAKELEVEL
@@ -36,6 +37,17 @@ check "two host targets, two object folders" \
   'grep -q "build/obj/mini_cheetah/x86-64-v3/" <<<"$t1" && grep -q "build/obj/mini_cheetah/x86-64-v2/" <<<"$t2"'
 t3=$(make --no-print-directory -s print-targets CONFIG=mini_cheetah_24nm)
 check "two configs, two object folders" 'grep -q "build/obj/mini_cheetah_24nm/" <<<"$t3"'
+
+# SANITIZE=1: the check objects and test binaries in folders of their own,
+# compiled and linked with the sanitizers; the normal check build without.
+san=$(dry V=1 SANITIZE=1 -B build/test/mini_cheetah+asan-ubsan/platform)
+plain=$(dry V=1 -B build/test/mini_cheetah/platform)
+check "sanitizer objects in their own folder" \
+  'grep -q -- "-o build/obj/mini_cheetah/x86-64-v[23]+asan-ubsan/check/" <<<"$san" && ! grep -qE -- "-o build/obj/mini_cheetah/x86-64-v[23]/check/" <<<"$san"'
+check "sanitizer build compiles and links with ASan + UBSan, vptr off" \
+  'grep -qE "^(ccache )?g\+\+ .* -o build/test/mini_cheetah\+asan-ubsan/platform " <<<"$san" &&
+   ! grep -E "^(ccache )?g\+\+ " <<<"$san" | grep -v -- "-fsanitize=address,undefined -fno-sanitize=vptr" | grep -q .'
+check "the normal check build has no sanitizer" '! grep -q -- "-fsanitize" <<<"$plain"'
 
 robot=$(dry V=1 -B robot)
 if grep -q "firmware/main" <<<"$robot"; then
