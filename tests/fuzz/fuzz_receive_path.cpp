@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -39,7 +40,7 @@ namespace {
 #define CHECK(c)                                                         \
   do {                                                                   \
     if (!(c)) {                                                          \
-      __builtin_printf("property failed: %s (line %d)\n", #c, __LINE__); \
+      std::fprintf(stderr, "property failed: %s (line %d)\n", #c, __LINE__); \
       std::abort();                                                      \
     }                                                                    \
   } while (0)
