@@ -5,7 +5,8 @@
 #   make bench        run the benchmarks (medians, p99, max, callgrind counts)
 #   make run          the main job (eight-direction jump sequence on the model)
 #   make robot        the robot binary for the config's robot computer (static, stripped)
-#   make fuzz         long libFuzzer runs (ASan+UBSan)
+#   make fuzz         long libFuzzer runs (ASan+UBSan); make fuzz-long: 10^7 executions
+#   make soak         one simulated hour of random jumps and faults (tools/fw-soak)
 #   make clean        remove build/;  make distclean: also the download cache
 #   make CONFIG=<name>  choose a robot configuration from linker-free-config/
 #   V=1               show the full command lines
