@@ -21,8 +21,10 @@ TEST(ZeroAllocation, CountingAllocatorCountsWhenArmed) {
   // The instrument works: an allocation while armed is seen.
   g_allocs = 0;
   g_counting = true;
-  void* p = std::malloc(16);
-  int* q = new int(3);
+  // volatile: the pair may not be optimised away (GCC drops an unused
+  // malloc/free pair under -fsanitize=address)
+  void* volatile p = std::malloc(16);
+  int* volatile q = new int(3);
   g_counting = false;
   std::free(p);
   delete q;
