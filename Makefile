@@ -105,11 +105,17 @@ ROBOT_WORKAROUND := $(if $(call target_has_avx512,$(ROBOT_MARCH)),$(AVX512_WORKA
 # build/test/<CONFIG>+asan-ubsan binaries), so it never mixes with normal
 # objects. UBSan's vptr check is off everywhere: it needs the RTTI of every
 # polymorphic class, and the no-heap folders are built without RTTI (with it
-# on, any test that touches their classes fails to link).
+# on, any test that touches their classes fails to link). The null,
+# nonnull-attribute and returns-nonnull-attribute checks are off too: they
+# imply -fno-delete-null-pointer-checks, under which GCC 12 no longer treats
+# the address of a function as a constant (fn == nullptr), so the stage
+# table's static_asserts (firmware/app/stage_table.hpp) fail to compile; a
+# null dereference still stops the test under ASan (SEGV report).
 SANITIZE ?=
 ifneq ($(filter-out 0,$(SANITIZE)),)
 SAN_KEY := +asan-ubsan
-SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize=vptr,null,nonnull-attribute,returns-nonnull-attribute \
+  -fno-sanitize-recover=undefined
 endif
 
 B := build

@@ -46,7 +46,7 @@ check "sanitizer objects in their own folder" \
   'grep -q -- "-o build/obj/mini_cheetah/x86-64-v[23]+asan-ubsan/check/" <<<"$san" && ! grep -qE -- "-o build/obj/mini_cheetah/x86-64-v[23]/check/" <<<"$san"'
 check "sanitizer build compiles and links with ASan + UBSan, vptr off" \
   'grep -qE "^(ccache )?g\+\+ .* -o build/test/mini_cheetah\+asan-ubsan/platform " <<<"$san" &&
-   ! grep -E "^(ccache )?g\+\+ " <<<"$san" | grep -v -- "-fsanitize=address,undefined -fno-sanitize=vptr" | grep -q .'
+   ! grep -E "^(ccache )?g\+\+ " <<<"$san" | grep -v -- "-fsanitize=address,undefined -fno-sanitize=vptr," | grep -q .'
 check "the normal check build has no sanitizer" '! grep -q -- "-fsanitize" <<<"$plain"'
 
 robot=$(dry V=1 -B robot)
