@@ -151,9 +151,10 @@ wait $fwpid; rc=$?
 grep -q "(accepted: --log-lossy-ok)" "$tmp/e" || fail "--log-lossy-ok: the loss is not reported"
 
 # 4. A reader that stalls for 1.5 s after its first bytes, then reads at
-# full speed (cat), of a run faster than real time (--fast, 60000 ticks:
-# 2 s or more here): the ring overflows while the reader stalls, the logger
-# catches up, and the gap is marked where it happened.
+# full speed (cat), of a run faster than real time (--fast, 200000 ticks:
+# several seconds even on a fast idle machine, so the run outlasts the stall
+# plus the logger's 0.5 s stop budget): the ring overflows while the reader
+# stalls, the logger catches up, and the gap is marked where it happened.
 mkfifo "$tmp/g"
 python3 -c 'import fcntl,os,sys,time
 fd = os.open(sys.argv[1], os.O_RDONLY | os.O_NONBLOCK)
@@ -172,7 +173,7 @@ os.execvp("cat", ["cat"])' "$tmp/g" "$tmp/slow.log" "$tmp/ready2" &
 rdpid=$!
 pids+=($rdpid)
 for _ in $(seq 100); do [ -e "$tmp/ready2" ] && break; sleep 0.05; done
-"$BIN" "${RUN[@]}" --fast --ticks 60000 --log-can "$tmp/g" --log-csv "$tmp/slow.csv" >"$tmp/o" 2>"$tmp/e"; rc=$?
+"$BIN" "${RUN[@]}" --fast --ticks 200000 --log-can "$tmp/g" --log-csv "$tmp/slow.csv" >"$tmp/o" 2>"$tmp/e"; rc=$?
 waitExit $rdpid 100 || fail "the slow reader did not see the end of the FIFO"
 [ $rc -eq 4 ] || { cat "$tmp/o" "$tmp/e"; fail "stalled reader: exit $rc, not 4"; }
 line=$(grep "^logs: " "$tmp/o")
