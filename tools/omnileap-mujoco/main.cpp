@@ -16,12 +16,15 @@
 #include "platform/output_file.hpp"
 #include "mujoco_rig.hpp"
 #include "tools/omnileap-sim/jump_plan.hpp"
+#include "tools/omnileap-sim/output_paths.hpp"
 #include "tools/omnileap-sim/jump_report.hpp"
 #include "tools/omnileap-sim/sweep_summary.hpp"
 #include "tools/omnileap-sim/tick_log.hpp"
 
 using namespace omnileap;
 using simtool::NamedResult;
+using simtool::dirOf;
+using simtool::mkdirs;
 
 namespace {
 
@@ -90,19 +93,6 @@ const omnileap::fwrt::Cli* g_cli = nullptr;
 double number(const char* s, const char* what, double lo, double hi) { return g_cli->real(what, s, lo, hi); }
 
 int wholeNumber(const char* s, const char* what, int lo, int hi) { return int(g_cli->count(what, s, lo, hi)); }
-
-void mkdirs(const std::string& path) {
-  std::string cur;
-  for (size_t i = 0; i < path.size(); ++i) {
-    cur += path[i];
-    if (path[i] == '/' || i + 1 == path.size()) mkdir(cur.c_str(), 0755);
-  }
-}
-
-std::string dirOf(const std::string& p) {
-  const size_t k = p.rfind('/');
-  return k == std::string::npos ? "." : p.substr(0, k);
-}
 
 }  // namespace
 

@@ -20,6 +20,7 @@
 #include "hil/closed_loop/jump_trial.hpp"
 #include "platform/output_file.hpp"
 #include "jump_plan.hpp"
+#include "output_paths.hpp"
 #include "jump_report.hpp"
 #include "plots.hpp"
 #include "sweep_summary.hpp"
@@ -29,6 +30,8 @@ using namespace omnileap;
 using simtool::Dir;
 using simtool::kEight;
 using simtool::NamedResult;
+using simtool::dirOf;
+using simtool::mkdirs;
 
 namespace {
 
@@ -100,22 +103,8 @@ exit status: 0 every jump succeeded, 1 at least one jump failed,
 
 // The rule omnileap-fw's --program applies too (jump::validateJumpCommand).
 void checkReach(const char* opt, double deg, double dist, double yaw_deg) {
-  char why[jump::kJumpCheckCap];
-  if (!jump::validateJumpCommand({deg * (M_PI / 180.0), dist, yaw_deg * (M_PI / 180.0)}, why, sizeof why))
-    die(std::string(opt) + ": " + why);
-}
-
-void mkdirs(const std::string& path) {
-  std::string cur;
-  for (size_t i = 0; i < path.size(); ++i) {
-    cur += path[i];
-    if (path[i] == '/' || i + 1 == path.size()) mkdir(cur.c_str(), 0755);
-  }
-}
-
-std::string dirOf(const std::string& p) {
-  const size_t k = p.rfind('/');
-  return k == std::string::npos ? "." : p.substr(0, k);
+  const std::string why = simtool::reachError(deg, dist, yaw_deg);
+  if (!why.empty()) die(std::string(opt) + ": " + why);
 }
 
 }  // namespace
