@@ -17,7 +17,10 @@
 #include "firmware/runtime/logger.hpp"
 #include "firmware/runtime/run_summary.hpp"
 #include "platform/output_file.hpp"
+#include "code_profile.hpp"
 #include "drill.hpp"
+#include "hil/timing/counting_clock.hpp"
+#include "hil/timing/pmu.hpp"
 #include "options.hpp"
 #include "recorder.hpp"
 #include "timing_run.hpp"
@@ -52,6 +55,16 @@ int main(int argc, char** argv) {
   for (int b = 0; b < fw::kIoBuses; ++b) buses[b] = rig->fw_side[b];
   fwrt::ClockChoice clocks;
   clocks.choose(ro.tsc, cli.prog());
+  // --timing: the verdict's inputs, read before the run (a bad profile costs
+  // no measurement); where the PMU counts, the firmware's clock also reads
+  // the instruction counter at every stage boundary.
+  CodeProfile profile;
+  if (!o.code_instr.empty()) {
+    std::string err;
+    if (!readCodeProfile(o.code_instr, profile, err)) cli.fail("--code-instr: %s", err.c_str());
+  }
+  const hil::timing::PmuStatus pmu = timing ? hil::timing::probePmu() : hil::timing::PmuStatus{};
+  static hil::timing::CountingClock fw_clock(clocks.clock(), pmu.available);
 
   static fw::LogRings rings;  // ~1.5 MB, static: never on the heap of the loop
   // The built-in model starts standing (settled on its feet), not lying
@@ -68,11 +81,12 @@ int main(int argc, char** argv) {
   logger.setHeader(header);
   logger.setTickStamps(config::kTiming.period_ns);
   if (ro.logging()) fwrt::startLogging(cli, logger, ro.log_can, ro.log_csv, ro.no_rt ? -1 : fwrt::otherCpu(ro.cpu));
-  auto app = std::make_unique<fw::FirmwareApp>(buses, clocks.clock(), cfg);
+  auto app = std::make_unique<fw::FirmwareApp>(buses, fw_clock, cfg);
 
   const bool paced = timing ? o.paced : !o.fast;
   Recorder rec;
   const uint64_t ticks = rec.setUp(o, program, app.get(), rig.get(), &clocks.clock(), &g_stop);
+  rec.counting = &fw_clock;
   auto drill = std::make_unique<Drill>();
   if (o.faults.size() > 0) {
     drill->faults = o.faults;
@@ -83,7 +97,7 @@ int main(int argc, char** argv) {
   fwrt::configureControl(*run, cli.prog(), ro, *app, clocks.clock(), ticks, paced, &g_stop);
   run->hooks.after_tick = &Recorder::hook;
   run->hooks.ctx = &rec;
-  HostRun host(o, rec, paced);
+  HostRun host(o, rec, paced, o.code_instr.empty() ? nullptr : &profile, &pmu);
   {
     std::string err;
     if (!host.openOutputs(err)) cli.fail("%s", err.c_str());

@@ -46,10 +46,20 @@ const char* const kUsageTiming = R"(Timing:
   --stress                a busy thread pinned to the other core while measuring
                           (progress on stderr every 10 % for runs of 10000 ticks or more)
   --json FILE             write the timing report as JSON
+  --code-instr FILE       the code's worst case per stage in instructions (callgrind; `make bench`
+                          writes build/bench/stage_instructions.txt): with it the report gives
+                          the verdict. Each stage's worst case is turned into time at the
+                          instruction rate measured in this run, each overrun is attributed to
+                          the code or the machine (a fixed-work probe and a clock_nanosleep
+                          wake-up are measured after every tick on the same core), and the exit
+                          status is 0 code fits and no overrun is the code's, 5 the code fits
+                          but the machine does not (every overrun the machine's), 1 the code does
+                          not fit (a stage's worst case over its budget, or an overrun the code's)
 )";
 
 const char* const kUsageTail = R"(Exit status: 0 ok, 1 runtime failure (start-up, safe state, a log not written), 2 bad usage,
-3 over budget, 4 log incomplete (frames or rows lost; not with --log-lossy-ok).
+3 over budget (without --code-instr), 4 log incomplete (frames or rows lost; not with --log-lossy-ok);
+with --code-instr: 0 code fits, 5 machine limited, 1 code over (or a runtime failure).
 )";
 
 bool is(const char* a, const char* b) { return std::strcmp(a, b) == 0; }
@@ -78,6 +88,8 @@ SimOptions parseSimArgs(const fwrt::Cli& cli) {
       o.stress = true;
     } else if (is(a, "--json")) {
       o.json = cli.value(i);
+    } else if (is(a, "--code-instr")) {
+      o.code_instr = cli.value(i);
     } else if (is(a, "--fault")) {
       hil::FaultSpec f;
       char err[320];
@@ -92,8 +104,8 @@ SimOptions parseSimArgs(const fwrt::Cli& cli) {
   }
   if (o.timing > 0)
     o.sim = true;
-  else if (o.paced || o.stress || !o.json.empty())
-    cli.usageError("--paced, --stress and --json belong to --timing N");
+  else if (o.paced || o.stress || !o.json.empty() || !o.code_instr.empty())
+    cli.usageError("--paced, --stress, --json and --code-instr belong to --timing N");
   if (!o.sim) cli.usageError("choose the run: --sim, or --timing N (the built-in model)");
   if (o.faults.size() > 0 && o.timing > 0)
     cli.usageError("--fault is for --sim runs (a --timing run restarts the model after every fall)");

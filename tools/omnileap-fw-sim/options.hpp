@@ -21,6 +21,7 @@ struct SimOptions {
   long long timing = 0;
   bool paced = false, stress = false;
   std::string json;
+  std::string code_instr;  // --code-instr FILE: the per-stage instruction profile (code_profile.hpp)
   hil::FaultInjector faults;  // --fault SPEC (--sim only)
 };
 

@@ -1,5 +1,6 @@
 #include "recorder.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <iterator>
@@ -19,6 +20,20 @@ __attribute__((noinline)) double probeWork(double x) {
   return x;
 }
 volatile double g_probe_sink = 1.0;
+// Mean of the samples <= cut (the tail of the machine's stalls left out).
+int64_t trimmedMean(const std::vector<int64_t>& v, int64_t cut) {
+  double sum = 0;
+  size_t n = 0;
+  for (int64_t x : v)
+    if (x <= cut) {
+      sum += double(x);
+      ++n;
+    }
+  return n ? int64_t(sum / double(n) + 0.5) : 0;
+}
+// The wake-up probe sleeps this long (absolute deadline, CLOCK_MONOTONIC):
+// short enough to fit between two ticks, long enough to leave the CPU.
+constexpr int64_t kWakeSleepNs = 20000;
 }  // namespace
 
 uint64_t Recorder::setUp(const SimOptions& o, const fw::JumpProgram& program, fw::FirmwareApp* a, SimRig* r,
@@ -52,6 +67,8 @@ void Recorder::reserve(size_t n) {
     jitter.reserve(n);
     model.reserve(n);
     probe.reserve(n);
+    wake.reserve(n);
+    overruns.reserve(std::min(n, kMaxOverrunSamples));
   } catch (const std::bad_alloc&) {
     const double mb = double(n) * double(sizeof(int64_t)) * double(std::size(stage) + 4) / 1e6;
     std::fprintf(stderr, "omnileap-fw-sim: --timing %zu: cannot reserve %.0f MB for the per-tick samples; use fewer ticks\n",
@@ -65,6 +82,29 @@ void Recorder::hook(void* p) {
   if (r->record) {
     const fw::Scheduler& s = r->app->scheduler();
     const int64_t k = int64_t(r->tick.size());  // this tick's index in the measurement
+    // Live counts: read 0 is the tick's start, read j+1 the end of the j-th stage that ran.
+    int64_t live[fw::kNumStages];
+    int ran = 0;
+    for (int i = 0; i < s.stageCount(); ++i) {
+      live[i] = -1;
+      ran += s.ranLastTick(i) ? 1 : 0;
+    }
+    if (r->counting && r->counting->counting()) {
+      if (r->counting->reads() == ran + 1) {
+        int j = 0;
+        for (int i = 0; i < s.stageCount(); ++i)
+          if (s.ranLastTick(i)) {
+            const int64_t a = r->counting->readAt(j), b = r->counting->readAt(j + 1);
+            if (a >= 0 && b >= a) live[i] = b - a;
+            ++j;
+          }
+      } else {
+        ++r->live_mismatch;
+      }
+      r->counting->restart();
+    }
+    int over[fw::kNumStages];
+    int n_over = 0;
     for (int i = 0; i < s.stageCount(); ++i)
       if (s.ranLastTick(i)) {
         const int64_t d = s.lastDuration(i);
@@ -73,6 +113,11 @@ void Recorder::hook(void* p) {
           r->stage_max[i] = d;
           r->stage_max_tick[i] = k;
         }
+        if (live[i] >= 0) {
+          ++r->live_runs[i];
+          if (live[i] > r->live_max[i]) r->live_max[i] = live[i];
+        }
+        if (d > s.stage(i).budget_ns) over[n_over++] = i;
       }
     const int64_t td = s.tickWork().last_ns;
     r->tick.push_back(td);
@@ -97,6 +142,16 @@ void Recorder::hook(void* p) {
     if (pd > r->probe_max) {
       r->probe_max = pd;
       r->probe_max_tick = k;
+    }
+    const int64_t w0 = platform::monotonicNs() + kWakeSleepNs;
+    platform::sleepUntil(w0);
+    const int64_t wl = platform::monotonicNs() - w0;
+    r->wake.push_back(wl);
+    for (int o = 0; o < n_over; ++o) {
+      ++r->overrun_count;
+      const int i = over[o];
+      if (r->overruns.size() < kMaxOverrunSamples)
+        r->overruns.push_back(Overrun{i, uint64_t(k), s.lastDuration(i), live[i], pd, wl});
     }
     r->progress.store(uint64_t(k + 1), std::memory_order_relaxed);
   }
@@ -149,9 +204,14 @@ void Recorder::fillReport(TimingReport& r) {
     sr.skipped = ss.skipped;
     sr.max_tick = stage_max_tick[i];
     sr.s = summarize(stage[i], &sr.hist);
+    sr.trimmed_mean_ns = trimmedMean(stage[i], sr.s.p99);
+    if (live_runs[i] > 0) sr.live_max_instructions = live_max[i];
     r.stages.push_back(sr);
   }
   r.tick = summarize(tick, &r.tick_hist);
+  r.tick_trimmed_mean_ns = trimmedMean(tick, r.tick.p99);
+  r.wake = summarize(wake);
+  r.v.live_mismatch = live_mismatch;
   r.tick_max_tick = tick_max_tick;
   r.probe = summarize(probe, &r.probe_hist);
   r.probe_max_tick = probe_max_tick;

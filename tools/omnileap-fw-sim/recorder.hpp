@@ -16,6 +16,7 @@
 
 #include "firmware/app/firmware_app.hpp"
 #include "hil/emulator/inproc_robot.hpp"
+#include "hil/timing/counting_clock.hpp"
 #include "platform/clock.hpp"
 #include "platform/rt_throttle.hpp"
 #include "drill.hpp"
@@ -37,6 +38,25 @@ struct Recorder {
   int64_t stage_max[fw::kNumStages] = {};
   int64_t stage_max_tick[fw::kNumStages] = {};  // measured tick (0-based) of each stage's max
   std::vector<int64_t> tick, jitter, model, probe;
+  // The machine's floor after every tick, on the control thread (same core,
+  // same priority): the lateness of a clock_nanosleep wake-up (cyclictest's
+  // figure) next to the fixed-work probe.
+  std::vector<int64_t> wake;
+  // Every stage run over its budget, with the probe and wake-up of its tick
+  // (first kMaxOverrunSamples kept; all counted in overrun_count).
+  struct Overrun {
+    int stage;
+    uint64_t tick;
+    int64_t run_ns, live_instructions, probe_ns, wake_ns;
+  };
+  static constexpr size_t kMaxOverrunSamples = 100000;
+  std::vector<Overrun> overruns;
+  uint64_t overrun_count = 0;
+  // Live instruction counts per stage run (PMU, counting clock), when it counts.
+  hil::timing::CountingClock* counting = nullptr;
+  int64_t live_max[fw::kNumStages] = {};
+  uint64_t live_runs[fw::kNumStages] = {};
+  uint64_t live_mismatch = 0;  // ticks whose clock reads did not match the stages run
   int64_t tick_max = 0, tick_max_tick = 0, probe_max = 0, probe_max_tick = 0;
   std::atomic<uint64_t> progress{0};
   // The controller's three stages split by the controller phase they ran in

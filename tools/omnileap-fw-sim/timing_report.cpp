@@ -1,5 +1,7 @@
 #include "timing_report.hpp"
 
+#include "verdict_report.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -95,6 +97,7 @@ void printReport(const TimingReport& r) {
               "safe at the end: %s\n",
               r.jumps_issued, r.jumps_landed, r.restarts, r.safe ? r.safe_cause.c_str() : "no");
   for (const std::string& c : r.safe_log) std::printf("  restart after: %s\n", c.c_str());
+  printVerdict(r);
 }
 
 static void jsonSummaryFields(FILE* f, const Summary& s) {
@@ -120,8 +123,10 @@ static void jsonHist(FILE* f, const Histogram& h) {
 void writeJson(const TimingReport& r, FILE* f) {
   std::fprintf(f, "{\n  \"tool\": \"omnileap-fw-sim --timing\",\n  \"config\": \"%s\",\n  \"mode\": \"%s\",\n",
                r.config.c_str(), r.mode.c_str());
-  std::fprintf(f, "  \"clock\": \"%s\",\n  \"stress\": %s,\n  \"ticks\": %llu,\n  \"stages\": {\n", r.clock.c_str(),
+  std::fprintf(f, "  \"clock\": \"%s\",\n  \"stress\": %s,\n  \"ticks\": %llu,\n", r.clock.c_str(),
                r.stress ? "true" : "false", (unsigned long long)r.ticks);
+  writeVerdictJson(r, f);
+  std::fprintf(f, "  \"stages\": {\n");
   for (size_t i = 0; i < r.stages.size(); ++i) {
     const StageReport& s = r.stages[i];
     std::fprintf(f, "    \"%s\": {\"budget_ns\": %lld, ", s.name.c_str(), (long long)s.budget_ns);

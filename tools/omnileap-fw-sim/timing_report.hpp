@@ -38,6 +38,42 @@ struct StageReport {
   int64_t max_tick = 0;   // measured tick (0-based) where the max happened
   Summary s;
   Histogram hist;
+  int64_t trimmed_mean_ns = 0;  // mean of the runs <= p99 (the machine's stalls left out)
+  // The code's worst case (--code-instr): profiled instructions, the rate
+  // measured in this run (trimmed mean ns / profiled mean instructions) and
+  // the worst case in ns at that rate; -1 / 0 when not profiled.
+  int64_t code_worst_instructions = -1;
+  double code_mean_instructions = 0;
+  double ns_per_instruction = 0;
+  int64_t code_worst_ns = -1;
+  int64_t live_max_instructions = -1;  // PMU: the most this stage retired in one run
+  uint64_t overruns_code = 0, overruns_machine = 0;
+};
+
+// One overrun and its attribution (verdict_report.hpp).
+struct OverrunReport {
+  std::string stage, cause;
+  uint64_t tick = 0;
+  int64_t run_ns = 0, budget_ns = 0, code_ns = -1, live_instructions = -1, probe_ns = -1, wake_ns = -1;
+  bool probe_stalled = false, wake_stalled = false, above_profile = false;
+};
+
+// The three answers: does the code fit, does the machine let it, the margin.
+struct VerdictReport {
+  bool measured = false;      // --code-instr given and read
+  std::string verdict = "unmeasured";
+  int exit_code = 0;
+  std::string profile;        // the --code-instr file
+  bool pmu = false;
+  std::string pmu_note;       // why there are no live counts, or that there are
+  uint64_t live_mismatch = 0;
+  int64_t tick_code_worst_instructions = -1;
+  double tick_ns_per_instruction = 0;
+  int64_t tick_code_worst_ns = -1;
+  int64_t probe_threshold_ns = 0, wake_threshold_ns = 0;
+  uint64_t overruns = 0, overruns_code = 0, overruns_machine = 0;
+  uint64_t overruns_probe_stalled = 0, overruns_wake_stalled = 0;
+  std::vector<OverrunReport> first;  // the first overruns, attributed (JSON)
 };
 
 struct PhaseReport {
@@ -55,6 +91,9 @@ struct TimingReport {
   Summary tick;            // tick duration (first stage start to last stage end)
   int64_t tick_max_tick = 0;
   Histogram tick_hist;
+  Summary wake;            // clock_nanosleep wake-up lateness after every tick (same thread)
+  int64_t tick_trimmed_mean_ns = 0;
+  VerdictReport v;
   Summary probe;           // fixed ~1 us of arithmetic after every tick: the machine's own spikes
   int64_t probe_max_tick = 0;
   Histogram probe_hist;

@@ -7,6 +7,7 @@
 #include "omnileap_config.hpp"
 #include "platform/realtime.hpp"
 #include "timing_report.hpp"
+#include "verdict_report.hpp"
 
 namespace omnileap::fwsim {
 
@@ -16,9 +17,12 @@ namespace {
 constexpr int64_t kPauseNs = 1000000;
 }  // namespace
 
-HostRun::HostRun(const SimOptions& o, Recorder& rec, bool paced)
+HostRun::HostRun(const SimOptions& o, Recorder& rec, bool paced, const CodeProfile* prof,
+                 const hil::timing::PmuStatus* pmu)
     : o_(o),
       rec_(rec),
+      prof_(prof),
+      pmu_(pmu ? *pmu : hil::timing::PmuStatus{}),
       paced_(paced),
       bw_(platform::rtBandwidth()),
       breather_(platform::breatheRunNs(bw_, kPauseNs, 0.9), kPauseNs) {}
@@ -110,7 +114,8 @@ int HostRun::report(const fw::FirmwareApp& a, const fwrt::ControlRun& run, const
   }
   r.jumps_issued = a.jumpsIssued();
   r.restarts = a.restarts();
-  rec_.fillReport(r);  // stages, tick, probe, jitter, model, by phase
+  rec_.fillReport(r);  // stages, tick, probe, wake-up, jitter, model, by phase
+  fillVerdict(r, rec_, prof_, pmu_, config::kTiming.period_ns);
   r.jumps_landed = a.jumpsLanded();  // landed for real (estimator and phase), not LANDING entries
   r.safe = a.supervisor().safe();
   char why[fwrt::kDescribeCap];
@@ -130,6 +135,11 @@ int HostRun::report(const fw::FirmwareApp& a, const fwrt::ControlRun& run, const
     std::printf("note: still in start-up after %llu ticks: estimate/plan/control never ran their controllers\n",
                 (unsigned long long)run.ran);
   if (a.mode() == fw::AppMode::kFailed) return 1;
+  if (r.v.measured) {
+    if (r.v.exit_code != 0)
+      std::fprintf(stderr, "omnileap-fw-sim: verdict %s (exit %d)\n", r.v.verdict.c_str(), r.v.exit_code);
+    return r.v.exit_code != 0 ? r.v.exit_code : rc;
+  }
   const auto over = overBudget(r);
   if (!over.empty()) {
     std::string names;

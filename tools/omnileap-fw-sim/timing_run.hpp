@@ -2,7 +2,8 @@
 // control thread (firmware/runtime/control_thread.hpp): the --stress load on
 // the other core, the RT-throttling breather of a back-to-back SCHED_FIFO
 // run, the --timing progress on stderr, and the timing report with its exit
-// status (0, 1 start-up failed, 3 over budget).
+// status (0, 1 start-up failed, 3 over budget; with a --code-instr profile
+// the verdict's: 0 code fits, 5 machine limited, 1 code over).
 #pragma once
 
 #include <atomic>
@@ -10,6 +11,8 @@
 #include <thread>
 
 #include "firmware/runtime/control_thread.hpp"
+#include "code_profile.hpp"
+#include "hil/timing/pmu.hpp"
 #include "host_load.hpp"
 #include "options.hpp"
 #include "platform/output_file.hpp"
@@ -20,7 +23,9 @@ namespace omnileap::fwsim {
 
 class HostRun {
  public:
-  HostRun(const SimOptions& o, Recorder& rec, bool paced);
+  // prof: the --code-instr profile (null: no verdict); pmu: what probePmu() found.
+  HostRun(const SimOptions& o, Recorder& rec, bool paced, const CodeProfile* prof = nullptr,
+          const hil::timing::PmuStatus* pmu = nullptr);
   // --json: the file created (under a temporary name, platform::OutputFile)
   // before the run, so an unwritable path costs no measurement. false: err.
   bool openOutputs(std::string& err);
@@ -43,6 +48,8 @@ class HostRun {
 
   const SimOptions& o_;
   Recorder& rec_;
+  const CodeProfile* prof_;
+  hil::timing::PmuStatus pmu_;
   bool paced_;
   platform::RtBandwidth bw_;
   platform::RtBreather breather_;
