@@ -3,7 +3,7 @@
 # As root it installs what is missing with apt-get; otherwise it prints the
 # exact command to run and fails.
 #
-#   bash tools/install-deps.sh [--vm] [--dry-run]
+#   bash tools/install-deps.sh [--vm] [--timing] [--dry-run]
 #
 # --vm: the packages of the robot image and the QEMU scripts (make image,
 #   make image-boot, tests/vm/fw_on_vcan.sh, tests/unit/can_bus/run_in_vm.sh)
@@ -11,18 +11,23 @@
 #   always), busybox-static, cpio.
 #   Not part of the build's step (make deps): they are large and only those
 #   scripts need them; the scripts call this themselves.
+# --timing: rt-tests (cyclictest), which tools/omnileap-fw-sim/timing_report.sh
+#   runs beside the timing check once, for comparison with its own wake-up
+#   latency figure; the script calls this itself.
 # --dry-run: print what would be installed, install nothing (exit 1 if
 #   anything is missing).
 # Exit 0 = everything present (or installed), 1 = missing and not installed,
 # 2 = usage.
 set -u
 vm=0
+timing=0
 dry=0
 for a in "$@"; do
   case "$a" in
     --vm) vm=1 ;;
+    --timing) timing=1 ;;
     --dry-run) dry=1 ;;
-    --help|-h) sed -n 2,16p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --help|-h) sed -n 2,20p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "install-deps.sh: unknown argument '$a' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -30,7 +35,9 @@ missing=()
 need() { # need <package> <file that proves it is installed>
   [ -e "$2" ] || missing+=("$1")
 }
-if [ $vm -eq 1 ]; then
+if [ $timing -eq 1 ]; then
+  need rt-tests        /usr/bin/cyclictest
+elif [ $vm -eq 1 ]; then
   need qemu-system-x86 /usr/bin/qemu-system-x86_64
   need busybox-static  /bin/busybox
   need cpio            /usr/bin/cpio

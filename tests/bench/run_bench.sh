@@ -60,6 +60,22 @@ if command -v valgrind >/dev/null && [ -x "$fwt" ]; then
     echo "fw_tick under callgrind FAILED ($(cat "$out/fw_tick.status"))"
   fi
 fi
+# The same, stage by stage (one dump per stage run, the program of
+# omnileap-fw-sim --timing): the profile that --timing --code-instr turns into
+# each stage's worst case in time (build/bench/stage_instructions.txt).
+if command -v valgrind >/dev/null && [ -x "$fwt" ]; then
+  echo "== firmware stage instructions, run by run (valgrind --tool=callgrind, one dump per stage run)"
+  rm -f "$out/fw_stage.summaries" "$out/fw_stage.segments"
+  { valgrind --tool=callgrind --collect-atstart=no --combine-dumps=yes --dump-line=no \
+      --callgrind-out-file=/dev/fd/3 "$fwt" --per-stage-instr "$out/fw_stage.segments" 3>&1 >/dev/null 2>&1; \
+    echo "exit $?" >&2; } 2> "$out/fw_stage.status" | grep '^summary:' > "$out/fw_stage.summaries"
+  if grep -q '^exit 0$' "$out/fw_stage.status"; then
+    python3 tests/bench/fw_tick/stage_instr_summary.py "$out/fw_stage.summaries" "$out/fw_stage.segments" \
+      "$out/stage_instructions.txt" || echo "fw_tick stage summary FAILED"
+  else
+    echo "fw_tick --per-stage-instr under callgrind FAILED ($(cat "$out/fw_stage.status"))"
+  fi
+fi
 python3 - "$out" <<'PY'
 import json, os, sys, glob
 out = sys.argv[1]

@@ -73,6 +73,79 @@ class SteppingClock final : public platform::Clock {
   int64_t now_ = 0;
 };
 
+// --per-stage-instr: a dump at every clock read. The scheduler reads its
+// clock once at the start of a tick and once after every stage that ran, so
+// with collection on inside app.tick() only, the dumps of one tick are: the
+// app's work before the scheduler ("pre"), each stage that ran (with the
+// scheduler's bookkeeping of the stage before it), and the rest of the tick
+// ("post", the dump after app.tick()).
+class DumpingClock final : public platform::Clock {
+ public:
+  int64_t now_ns() override {
+    CALLGRIND_DUMP_STATS;
+    ++reads;
+    return now_ += 50;
+  }
+  long reads = 0;
+
+ private:
+  int64_t now_ = 0;
+};
+
+// The program of omnileap-fw-sim --timing (tools/omnileap-fw-sim/options.cpp),
+// so the profile and the timed run do the same work: every phase, the 500 Hz
+// WBC, forward and back, long and short.
+fw::AppConfig timingProgram() {
+  fw::AppConfig cfg;
+  char err[160];
+  if (!fw::parseJumpProgram("0:0.15,180:0.15,0:0.08,180:0.08", cfg.program, err, sizeof err)) {
+    std::fprintf(stderr, "jump program: %s\n", err);
+    std::exit(2);
+  }
+  cfg.program.repeat = true;
+  cfg.program.dwell_s = 0.3;
+  cfg.startup.hold_ticks = 5;
+  return cfg;
+}
+
+int perStageInstr(const char* path, long ticks) {
+  static Rig rig;
+  static DumpingClock clock;
+  rig.robot.sim.resetStanding();
+  static fw::FirmwareApp app(rig.robot.fw_side, clock, timingProgram());
+  FILE* f = std::fopen(path, "w");
+  if (!f) { std::perror(path); return 2; }
+  std::fprintf(f, "# tick segment (one line per callgrind dump, same order)\n");
+  const fw::Scheduler& s = app.scheduler();
+  int64_t ideal = 0;
+  for (long i = 0; i < ticks; ++i) {
+    const long r0 = clock.reads;
+    CALLGRIND_TOGGLE_COLLECT;
+    ideal = app.tick(ideal);
+    CALLGRIND_DUMP_STATS;
+    CALLGRIND_TOGGLE_COLLECT;
+    int ran = 0;
+    for (int k = 0; k < s.stageCount(); ++k) ran += s.ranLastTick(k) ? 1 : 0;
+    if (clock.reads - r0 != ran + 1) {
+      std::fprintf(stderr, "tick %ld: %ld clock reads for %d stages: the dumps would not be the stages\n", i,
+                   clock.reads - r0, ran);
+      return 1;
+    }
+    std::fprintf(f, "%ld pre\n", i);
+    for (int k = 0; k < s.stageCount(); ++k)
+      if (s.ranLastTick(k)) std::fprintf(f, "%ld %s\n", i, s.stage(k).name);
+    std::fprintf(f, "%ld post\n", i);
+    rig.robot.emu.tick(1e-3);
+  }
+  std::fclose(f);
+  if (app.mode() != fw::AppMode::kRun) {
+    std::fprintf(stderr, "the run did not reach kRun: the figures would not be a jump run's\n");
+    return 1;
+  }
+  std::printf("%ld ticks, %d jumps issued, %d restarts\n", ticks, app.jumpsIssued(), app.restarts());
+  return 0;
+}
+
 int perTickInstr(const char* path, long ticks) {
   static Rig rig;
   static SteppingClock clock;
@@ -108,12 +181,17 @@ int main(int argc, char** argv) {
   // is the shared harness's.
   if (argc >= 3 && std::strcmp(argv[1], "--per-tick-instr") == 0)
     return perTickInstr(argv[2], argc >= 4 ? std::atol(argv[3]) : 14000);
+  if (argc >= 3 && std::strcmp(argv[1], "--per-stage-instr") == 0)
+    return perStageInstr(argv[2], argc >= 4 ? std::atol(argv[3]) : 14000);
   if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
     std::printf(
         "usage: fw_tick [--out FILE] [--count TICKS]   wall time of each firmware tick\n"
         "       fw_tick --per-tick-instr FILE [TICKS]  under callgrind (--collect-atstart=no\n"
         "                                              --combine-dumps=yes): one dump per tick,\n"
-        "                                              FILE gets each tick's phase\n");
+        "                                              FILE gets each tick's phase\n"
+        "       fw_tick --per-stage-instr FILE [TICKS] under callgrind, the same options: one dump per\n"
+        "                                              stage run (the program of omnileap-fw-sim\n"
+        "                                              --timing); FILE names each dump's stage\n");
     return 0;
   }
   bench::Runner run("firmware", argc, argv);
