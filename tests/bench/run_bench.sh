@@ -62,12 +62,15 @@ if command -v valgrind >/dev/null && [ -x "$fwt" ]; then
 fi
 # The same, stage by stage (one dump per stage run, the program of
 # omnileap-fw-sim --timing): the profile that --timing --code-instr turns into
-# each stage's worst case in time (build/bench/stage_instructions.txt).
-if command -v valgrind >/dev/null && [ -x "$fwt" ]; then
+# each stage's worst case in time (build/bench/stage_instructions.txt). The
+# release build of fw_tick: the same compiled code as omnileap-fw-sim, so the
+# instruction rate measured there applies to these counts.
+fws="$out/bin/fw_tick"
+if command -v valgrind >/dev/null && [ -x "$fws" ]; then
   echo "== firmware stage instructions, run by run (valgrind --tool=callgrind, one dump per stage run)"
   rm -f "$out/fw_stage.summaries" "$out/fw_stage.segments"
   { valgrind --tool=callgrind --collect-atstart=no --combine-dumps=yes --dump-line=no \
-      --callgrind-out-file=/dev/fd/3 "$fwt" --per-stage-instr "$out/fw_stage.segments" 3>&1 >/dev/null 2>&1; \
+      --callgrind-out-file=/dev/fd/3 "$fws" --per-stage-instr "$out/fw_stage.segments" 3>&1 >/dev/null 2>&1; \
     echo "exit $?" >&2; } 2> "$out/fw_stage.status" | grep '^summary:' > "$out/fw_stage.summaries"
   if grep -q '^exit 0$' "$out/fw_stage.status"; then
     python3 tests/bench/fw_tick/stage_instr_summary.py "$out/fw_stage.summaries" "$out/fw_stage.segments" \

@@ -5,20 +5,30 @@
 # latency histograms.
 #
 #   tools/omnileap-fw-sim/timing_report.sh [--ticks N] [--paced-ticks N] [--out DIR] [--bin FILE]
+#                                          [--code-instr FILE] [--no-cyclictest]
 #
 #   --ticks N        ticks of the back-to-back run (default 1000000)
 #   --paced-ticks N  ticks of the paced run at 1 kHz (default 60000 = 1 minute)
 #   --out DIR        output directory (default build/timing)
 #   --bin FILE       the binary (default build/bin/omnileap-fw-sim, built with make if missing)
+#   --code-instr F   the per-stage instruction profile (default build/bench/stage_instructions.txt
+#                    when it exists, written by make bench): both runs then give the verdict
+#   --no-cyclictest  skip the comparison run of rt-tests' cyclictest
 #
 # Writes DIR/{stress,paced}.{json,txt,png} and DIR/{stress,paced}.dat (the
-# histograms as columns). Run it from the repository root on a quiet machine
-# for the figures that go in the README. Exit 0 when both runs kept every
-# stage inside its budget, 3 when a run exceeded a budget (the reports are
-# still written), 1 on any other failure, 2 on bad usage.
+# histograms as columns); after the paced run, cyclictest on the same CPU at
+# the same priority with the other core loaded as long (DIR/cyclictest.txt),
+# its wake-up latency printed beside the timing check's own. Run it from the
+# repository root on a quiet machine for the figures that go in the README.
+# Exit 0 when both runs kept every stage inside its budget (with a profile:
+# the code fits and no overrun was the code's), 5 with a profile when the
+# code fits but the machine does not, 3 without one when a run exceeded a
+# budget (the reports are still written), 1 when the code does not fit or
+# on any other failure, 2 on bad usage.
 set -u
-usage() { sed -n 2,18p "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n 2,27p "$0" | sed 's/^# \{0,1\}//'; }
 ticks=1000000; paced=60000; out=build/timing; bin=build/bin/omnileap-fw-sim
+prof=build/bench/stage_instructions.txt; prof_given=0; cyc=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --help|-h) usage; exit 0 ;;
@@ -26,6 +36,8 @@ while [ $# -gt 0 ]; do
     --paced-ticks) paced=${2:?--paced-ticks needs a value}; shift 2 ;;
     --out) out=${2:?--out needs a value}; shift 2 ;;
     --bin) bin=${2:?--bin needs a value}; shift 2 ;;
+    --code-instr) prof=${2:?--code-instr needs a value}; prof_given=1; shift 2 ;;
+    --no-cyclictest) cyc=0; shift ;;
     *) echo "timing_report.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -37,17 +49,26 @@ if [ ! -x "$bin" ]; then
 fi
 command -v python3 >/dev/null || { echo "timing_report.sh: python3 is needed for the histogram data" >&2; exit 1; }
 mkdir -p "$out" || exit 1
+profargs=()
+if [ -f "$prof" ]; then profargs=(--code-instr "$prof")
+elif [ $prof_given -eq 1 ]; then echo "timing_report.sh: --code-instr $prof: no such file" >&2; exit 2
+else echo "timing_report.sh: no $prof (make bench writes it): no verdict, wall-clock maxima only" >&2
+fi
 
 worst=0
 run() {  # name, args...
   local name=$1; shift
   echo "== $name: $bin $* --json $out/$name.json" >&2
-  "$bin" "$@" --json "$out/$name.json" > "$out/$name.txt"
+  "$bin" "$@" "${profargs[@]}" --json "$out/$name.json" > "$out/$name.txt"
   local rc=$?
   cat "$out/$name.txt"
   case $rc in
     0) ;;
-    3) echo "timing_report.sh: $name: a stage's max exceeded its budget (exit 3)" >&2; worst=3 ;;
+    3) echo "timing_report.sh: $name: a stage's max exceeded its budget (exit 3)" >&2; [ $worst -eq 0 ] && worst=3 ;;
+    5) echo "timing_report.sh: $name: the code fits, the machine does not (exit 5)" >&2; [ $worst -ne 1 ] && worst=5 ;;
+    1) if [ ${#profargs[@]} -gt 0 ] && grep -q '^verdict: code_over' "$out/$name.txt"; then
+         echo "timing_report.sh: $name: the code does not fit its budgets (exit 1)" >&2; worst=1
+       else echo "timing_report.sh: $name: omnileap-fw-sim exited 1" >&2; exit 1; fi ;;
     *) echo "timing_report.sh: $name: omnileap-fw-sim exited $rc" >&2; exit 1 ;;
   esac
   python3 - "$out/$name.json" "$out/$name.dat" <<'PY' || exit 1
@@ -89,5 +110,22 @@ GP
 
 run stress --timing "$ticks" --stress
 run paced --timing "$paced" --paced --stress
+# cyclictest beside it: the same CPU and priority as the control thread, the
+# other core loaded, as many 1 ms wake-ups as the paced run had ticks.
+if [ $cyc -eq 1 ]; then
+  command -v cyclictest >/dev/null || bash tools/install-deps.sh --timing >&2
+  if command -v cyclictest >/dev/null; then
+    cpu=$(python3 -c 'import json,re,sys; m=re.search(r"on CPU (\d+)", json.load(open(sys.argv[1]))["placement"]); print(m.group(1) if m else 1)' "$out/paced.json")
+    other=$(( cpu == 0 ? 1 : 0 ))
+    taskset -c "$other" sh -c 'while :; do :; done' & load=$!
+    echo "== cyclictest -m -q -a $cpu -p 80 -i 1000 -l $paced -h 20000 (busy loop on CPU $other)" >&2
+    cyclictest -m -q -a "$cpu" -p 80 -i 1000 -l "$paced" -h 20000 > "$out/cyclictest.txt" 2>&1
+    kill "$load"; wait "$load" 2>/dev/null
+    python3 tools/omnileap-fw-sim/cyclictest_compare.py "$out/cyclictest.txt" "$out/paced.json" ||
+      echo "timing_report.sh: cyclictest output not understood (see $out/cyclictest.txt)" >&2
+  else
+    echo "timing_report.sh: cyclictest not installed (bash tools/install-deps.sh --timing): no comparison" >&2
+  fi
+fi
 echo "timing_report.sh: wrote $out/stress.{json,txt,dat,png} and $out/paced.{json,txt,dat,png}" >&2
 exit $worst
