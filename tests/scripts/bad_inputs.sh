@@ -68,7 +68,7 @@ if [ -n "$asan" ]; then
   echo "bad_inputs: fw-sim --timing 1e8 under 1 GB not run: needs an address-space limit, which AddressSanitizer cannot run under"
 elif [ -x "$B/omnileap-fw-sim" ]; then
   ( ulimit -v 1048576; exec "$B/omnileap-fw-sim" --timing 100000000 --no-rt ) >"$tmp/out" 2>"$tmp/err"; rc=$?
-  check "fw-sim --timing 1e8 under 1 GB" 1 "omnileap-fw-sim: --timing 100000000: cannot reserve 9600 MB for the per-tick samples"
+  check "fw-sim --timing 1e8 under 1 GB" 1 "omnileap-fw-sim: --timing 100000000: cannot reserve 10400 MB for the per-tick samples"
 fi
 
 [ $fail -eq 0 ] && echo "bad_inputs: every bad input refused with a message"

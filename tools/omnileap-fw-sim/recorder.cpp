@@ -70,7 +70,7 @@ void Recorder::reserve(size_t n) {
     wake.reserve(n);
     overruns.reserve(std::min(n, kMaxOverrunSamples));
   } catch (const std::bad_alloc&) {
-    const double mb = double(n) * double(sizeof(int64_t)) * double(std::size(stage) + 4) / 1e6;
+    const double mb = double(n) * double(sizeof(int64_t)) * double(std::size(stage) + 5) / 1e6;
     std::fprintf(stderr, "omnileap-fw-sim: --timing %zu: cannot reserve %.0f MB for the per-tick samples; use fewer ticks\n",
                  n, mb);
     std::exit(1);

@@ -16,8 +16,14 @@ def main():
     # (collection off: 0) comes last and has no segment line.
     counts = [int(l.split()[1]) for l in open(cg) if l.startswith("summary:")]
     segs = [l.split() for l in open(seg_path) if not l.startswith("#")]
-    if len(counts) < len(segs) or not segs:
-        print(f"stage_instr_summary: {len(counts)} dumps for {len(segs)} segments", file=sys.stderr)
+    # A run cut short (killed under callgrind) has fewer dumps or segment
+    # lines than it started: only its complete ticks are used.
+    n = min(len(counts), len(segs))
+    segs = [sg for sg in segs[:n] if len(sg) == 2]
+    while segs and segs[-1][1] != "post":
+        segs.pop()
+    if not segs:
+        print(f"stage_instr_summary: {len(counts)} dumps for {len(segs)} segments: no complete tick", file=sys.stderr)
         return 1
     by, ticks, order = {}, {}, []
     for n, (tick, name) in zip(counts, segs):
