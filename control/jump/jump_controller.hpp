@@ -83,6 +83,8 @@ class JumpController {
 
   const ControllerStatus& status() const { return status_; }
   const est::EstimatedState& estimate() const { return estimator_.state(); }
+  // The estimator's leg-odometry velocity blend for the next tick (lower in PUSH).
+  double estimatorVelocityGain() const { return estimator_.velocityGain(); }
   const plan::MinJerkTrajectory& trajectory() const { return traj_; }
   const PushOdometry& odometry() const { return odometry_; }
 
@@ -108,6 +110,11 @@ class JumpController {
   bool has_pending_ = false;
   // Push reference frame: start yaw and the yaw profile.
   double yaw0_ = 0.0;
+  // PUSH: the roll/pitch the body is asked to turn through so that the robot
+  // leaves with no angular momentum about its CoM (the integral of the
+  // momentum-compensation rate, body axes; z unused), and the last tick's time.
+  Vec3 tilt_ref_ = Vec3::Zero();
+  double t_tilt_ = 0.0;
   double stance_yaw_ = 0.0;
   Vec3 stance_xy_ = Vec3::Zero();
   bool stance_latched_ = false;
