@@ -272,6 +272,13 @@ TEST(SlcanPty, CanableStyleAdapterThatNeverAnswersStillOpens) {
   bo.answer_timeout_ms = 10;
   SlcanBus bus(emu.slavePath(), FilterList::all(), bo);
   ASSERT_EQ(openWith(bus, emu), Status::kOk) << bus.lastError();
+  // The bus waited only 10 ms per command, so on a loaded host the emulator
+  // may not have read the "O" yet when open() returns: the bytes are in the
+  // pty, so pump until it has (at most 2 s) before asking.
+  for (int i = 0; i < 10000 && !emu.channelOpen(); ++i) {
+    emu.pump();
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
   EXPECT_TRUE(emu.channelOpen());
   EXPECT_EQ(bus.slcanCounters().unanswered, 3u);  // C, S8 and O: each waited 10 ms, then taken as done
 }
