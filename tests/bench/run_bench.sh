@@ -40,25 +40,32 @@ if command -v valgrind >/dev/null; then
 else
   echo "valgrind not installed: no instruction counts"
 fi
+# callgrind_dumps LABEL BIN MODE SIDEFILE SUMMARY_PY SUMMARY_OUT: runs BIN MODE
+# SIDEFILE under callgrind, one dump per unit of work; the dumps (~50 KB
+# each) stream through a pipe (callgrind reopens its output file for every
+# dump: /dev/fd/3 is the pipe), only each dump's "summary:" line is kept, and
+# SUMMARY_PY turns the summaries plus BIN's side file into SUMMARY_OUT.
+callgrind_dumps() {
+  local label=$1 bin=$2 mode=$3 side=$4 summary_py=$5 summary_out=$6
+  local base="$out/$label"
+  rm -f "$base.summaries" "$side"
+  { valgrind --tool=callgrind --collect-atstart=no --combine-dumps=yes --dump-line=no \
+      --callgrind-out-file=/dev/fd/3 "$bin" "$mode" "$side" 3>&1 >/dev/null 2>&1; \
+    echo "exit $?" >&2; } 2> "$base.status" | grep '^summary:' > "$base.summaries"
+  if grep -q '^exit 0$' "$base.status"; then
+    python3 "$summary_py" "$base.summaries" "$side" "$summary_out" || echo "$label summary FAILED"
+  else
+    echo "$label $mode under callgrind FAILED ($(cat "$base.status"))"
+  fi
+}
 # The firmware's worst tick in instructions (tests/bench/fw_tick): every
 # tick of a start-up plus the eight directions, each its own callgrind dump
 # with collection on inside app.tick() only. Preemption cannot change these.
 fwt="$out/callgrind-bin/fw_tick"
 if command -v valgrind >/dev/null && [ -x "$fwt" ]; then
   echo "== firmware tick instructions, tick by tick (valgrind --tool=callgrind, one dump per tick)"
-  # The dumps (~50 KB per tick) stream through a pipe (callgrind reopens its
-  # output file for every dump: /dev/fd/3 is the pipe) and only each dump's
-  # "summary:" line is kept.
-  rm -f "$out/fw_tick.summaries" "$out/fw_tick.phases"
-  { valgrind --tool=callgrind --collect-atstart=no --combine-dumps=yes --dump-line=no \
-      --callgrind-out-file=/dev/fd/3 "$fwt" --per-tick-instr "$out/fw_tick.phases" 3>&1 >/dev/null 2>&1; \
-    echo "exit $?" >&2; } 2> "$out/fw_tick.status" | grep '^summary:' > "$out/fw_tick.summaries"
-  if grep -q '^exit 0$' "$out/fw_tick.status"; then
-    python3 tests/bench/fw_tick/tick_instr_summary.py "$out/fw_tick.summaries" "$out/fw_tick.phases" \
-      "$out/parts/fw_tick_instr.json" || echo "fw_tick summary FAILED"
-  else
-    echo "fw_tick under callgrind FAILED ($(cat "$out/fw_tick.status"))"
-  fi
+  callgrind_dumps fw_tick "$fwt" --per-tick-instr "$out/fw_tick.phases" \
+    tests/bench/fw_tick/tick_instr_summary.py "$out/parts/fw_tick_instr.json"
 fi
 # The same, stage by stage (one dump per stage run, the program of
 # omnileap-fw-sim --timing): the profile that --timing --code-instr turns into
@@ -68,16 +75,8 @@ fi
 fws="$out/bin/fw_tick"
 if command -v valgrind >/dev/null && [ -x "$fws" ]; then
   echo "== firmware stage instructions, run by run (valgrind --tool=callgrind, one dump per stage run)"
-  rm -f "$out/fw_stage.summaries" "$out/fw_stage.segments"
-  { valgrind --tool=callgrind --collect-atstart=no --combine-dumps=yes --dump-line=no \
-      --callgrind-out-file=/dev/fd/3 "$fws" --per-stage-instr "$out/fw_stage.segments" 3>&1 >/dev/null 2>&1; \
-    echo "exit $?" >&2; } 2> "$out/fw_stage.status" | grep '^summary:' > "$out/fw_stage.summaries"
-  if grep -q '^exit 0$' "$out/fw_stage.status"; then
-    python3 tests/bench/fw_tick/stage_instr_summary.py "$out/fw_stage.summaries" "$out/fw_stage.segments" \
-      "$out/stage_instructions.txt" || echo "fw_tick stage summary FAILED"
-  else
-    echo "fw_tick --per-stage-instr under callgrind FAILED ($(cat "$out/fw_stage.status"))"
-  fi
+  callgrind_dumps fw_stage "$fws" --per-stage-instr "$out/fw_stage.segments" \
+    tests/bench/fw_tick/stage_instr_summary.py "$out/stage_instructions.txt"
 fi
 python3 - "$out" <<'PY'
 import json, os, sys, glob
