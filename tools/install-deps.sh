@@ -6,9 +6,10 @@
 #   bash tools/install-deps.sh [--vm] [--dry-run]
 #
 # --vm: the packages of the robot image and the QEMU scripts (make image,
-#   make image-boot, tests/vm/fw_on_vcan.sh, tests/unit/can_bus/run_in_vm.sh)
-#   instead: qemu-system-x86 (installed with --no-install-recommends, as
-#   always), busybox-static, cpio.
+#   make image-boot, make hil, tests/vm/fw_on_vcan.sh,
+#   tests/unit/can_bus/run_in_vm.sh) instead: qemu-system-x86 (installed
+#   with --no-install-recommends, as always), busybox-static, cpio,
+#   can-utils (make hil copies candump and canplayer into the VM), xz-utils.
 #   Not part of the build's step (make deps): they are large and only those
 #   scripts need them; the scripts call this themselves.
 # --dry-run: print what would be installed, install nothing (exit 1 if
@@ -22,7 +23,7 @@ for a in "$@"; do
   case "$a" in
     --vm) vm=1 ;;
     --dry-run) dry=1 ;;
-    --help|-h) sed -n 2,16p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --help|-h) sed -n 2,17p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "install-deps.sh: unknown argument '$a' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -34,6 +35,8 @@ if [ $vm -eq 1 ]; then
   need qemu-system-x86 /usr/bin/qemu-system-x86_64
   need busybox-static  /bin/busybox
   need cpio            /usr/bin/cpio
+  need can-utils       /usr/bin/candump
+  need xz-utils        /usr/bin/xz
 else
 need libeigen3-dev   /usr/include/eigen3/Eigen/Core
 need libgtest-dev    /usr/include/gtest/gtest.h

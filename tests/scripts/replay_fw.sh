@@ -79,6 +79,13 @@ open(sys.argv[2], "w").write("\n".join(l for _, l in out) + "\n")
 PY
 run "$tmp/wire.log" --map can0=0,can1=1,can2=2,can3=3,can4=4 --program 0:0.15 --dwell 0 --startup-hold 5
 check "no header, no T/R flags (a capture on the wire): replays exactly" eval 'rc 0 && has "MATCH: 3700 ticks" && has "plain-bus"'
+# A stall on the wire: from 1 s on every frame 2.5 ms later (the firmware
+# skipped two slots, as a loaded VM makes it): bursts are counted, not
+# placed by their timestamps, so it still replays exactly.
+awk '{ s = substr($1, 2, 10) + 0; u = substr($1, 13, 6) + 0; t = s * 1000000 + u; if (t >= 1000000) t += 2500;
+       printf "(%010d.%06d) %s %s\n", int(t / 1000000), t % 1000000, $2, $3 }' "$tmp/wire.log" > "$tmp/stall.log"
+run "$tmp/stall.log" --map can0=0,can1=1,can2=2,can3=3,can4=4 --program 0:0.15 --dwell 0 --startup-hold 5
+check "... with a 2.5 ms stall in the capture (skipped slots): replays exactly" eval 'rc 0 && has "MATCH: 3700 ticks"'
 
 python3 "$tmp/mutate.py" "$tmp/g.log" "$tmp/lsb.log" 2600 1 T lsb 40 > /dev/null
 run "$tmp/lsb.log"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # omnileap-fw on real SocketCAN (vcan) inside a small QEMU VM, for hosts whose
 # kernel has no CAN (the recipe and the boot block, shared with
-# tests/unit/can_bus/run_in_vm.sh, are in tests/vm/vm_lib.sh). In the VM: five
+# tests/unit/can_bus/run_in_vm.sh, are in tests/vm/vm_lib.sh; the case's VM
+# lines and checks, shared with make hil, in tests/vm/fw_vcan_case.sh). In the VM: five
 # vcan interfaces, omnileap-robot-emu --can vcan0..vcan4 --lockstep (the
 # built-in model behind emulated motor boards + IMU, one 1 ms model tick per
 # command set, so TCG's slowness cannot starve the firmware of replies) and
@@ -46,7 +47,7 @@ check_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --check-only) check_only=1; shift ;;
-    --help|-h) sed -n 2,38p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --help|-h) sed -n 2,42p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --ticks) ticks=${2:-}; shift 2 || true ;;
     --tick-us) tick_us=${2:-}; shift 2 || true ;;
     *) echo "fw_on_vcan.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
@@ -56,6 +57,7 @@ done
 [[ "$tick_us" =~ ^[0-9]+$ ]] && [ "$tick_us" -ge 1000 ] || { echo "fw_on_vcan.sh: --tick-us takes a whole number >= 1000" >&2; exit 2; }
 cd "$(dirname "$0")/../.." || exit 2
 . tests/vm/vm_lib.sh
+. tests/vm/fw_vcan_case.sh   # the VM lines and checks of this case, shared with make hil
 w=build/vm-fw
 if [ $check_only -eq 0 ]; then  # (build + boot; not indented: most of the script)
 vm_need_tools
@@ -83,22 +85,9 @@ cp "$w/omnileap-fw" "$w/omnileap-robot-emu" "$r/bin/"
 {
   vm_init_preamble
   vm_add_vcan 0 1 2 3 4
-  cat <<INIT
-/bin/omnileap-robot-emu --can vcan0,vcan1,vcan2,vcan3,vcan4 --lockstep > /tmp/emu.out 2>&1 &
-emu=\$!
-n=0; while ! grep -q '^ready' /tmp/emu.out && [ \$n -lt 300 ]; do sleep 0.1; n=\$((n + 1)); done
-t0=\$(date +%s)
-/bin/omnileap-fw --can vcan0,vcan1,vcan2,vcan3,vcan4 --startup-hold 5 --program 0:0.1 --ticks $ticks --tick-us $tick_us --no-overrun-safe --no-rt --log-can /tmp/fw.log
-echo "VMRESULT fw \$? wall \$(( \$(date +%s) - t0 )) s"
-kill \$emu; sleep 0.5; cat /tmp/emu.out
-echo "VMLOG lines \$(wc -l < /tmp/fw.log)"
-for i in 0 1 2 3 4; do
-  echo "VMLOG vcan\$i T \$(grep -c " vcan\$i .* T\$" /tmp/fw.log) R \$(grep -c " vcan\$i .* R\$" /tmp/fw.log) enter \$(grep -c " vcan\$i [0-9A-F]*#FFFFFFFFFFFFFFFC T\$" /tmp/fw.log)"
-done
-echo "VMLOG badlines \$(grep -v '^#' /tmp/fw.log | grep -cvE '^\([0-9]+\.[0-9]{6}\) vcan[0-4] [0-9A-F]{3,8}#[0-9A-F]* [TR]\$')"
-head -3 /tmp/fw.log
-poweroff -f
-INIT
+  fw_vcan_init "$ticks" "$tick_us"
+  echo "head -3 /tmp/fw.log"
+  echo "poweroff -f"
 } > "$r/init"
 chmod +x "$r/init"
 vm_pack "$r" "$w/initrd.gz" || { echo "initramfs packing failed"; exit 1; }
@@ -110,32 +99,6 @@ fi
 log=$(cat "$w/vm.log")
 grep -E 'omnileap|VMRESULT|VMLOG|warning' <<<"$log" | grep -v '^\s*$'
 
-fail() { echo "FAIL: $*; log: $w/vm.log"; exit 1; }
-grep -qE '^VMRESULT fw 0 ' <<<"$log" || fail "omnileap-fw in the VM did not exit 0"
-grep -q "safe state never" <<<"$log" || fail "the firmware entered the safe state"
-grep -q "^omnileap-fw: --no-overrun-safe: " <<<"$log" || fail "the firmware did not announce --no-overrun-safe"
-grep -qE "^omnileap-fw: $ticks ticks, mode run, .*jumps issued 1, started 1, landed 1;" <<<"$log" \
-  || fail "not $ticks ticks in run mode with exactly one jump started and landed"
-grep -q "^omnileap-fw: wall tick $tick_us us" <<<"$log" || fail "the firmware did not announce its wall tick"
-grep -qE "^omnileap-robot-emu: [0-9]+ ticks, 12 of 12 motors in motor mode.*lockstep" <<<"$log" || fail "robot emulator summary (lockstep, 12 motors)"
-grep -q '^VMLOG badlines 0$' <<<"$log" || fail "CAN log not in candump format"
-# Lockstep: every tick one command per motor (3 per bus) after one enter
-# frame per motor, all sent. Every command is answered (3 replies per bus
-# per model tick) and every reply and IMU frame is received, except those
-# still in flight when the firmware stopped: the last tick's (sent after its
-# last can_rx) and, when the emulator ended L ticks behind, L more sets per
-# bus. L is the same on every bus and at most 5 (more would have tripped the
-# 5-tick reply watchdog).
-r0=$(sed -n 's/^VMLOG vcan0 T [0-9]* R \([0-9]*\) .*/\1/p' <<<"$log")
-[ -n "$r0" ] || fail "no frame counts for vcan0"
-lag=$(( (3 * ticks - r0) / 3 ))
-[ $(( (3 * ticks - r0) % 3 )) -eq 0 ] && [ "$lag" -ge 0 ] && [ "$lag" -le 5 ] \
-  || fail "vcan0 received $r0 replies, not 3 x ($ticks - L) with 0 <= L <= 5"
-for i in 0 1 2 3; do
-  want="VMLOG vcan$i T $((3 * ticks + 3)) R $((3 * (ticks - lag))) enter 3"
-  grep -qx "$want" <<<"$log" || fail "vcan$i: expected '$want', got '$(grep "^VMLOG vcan$i " <<<"$log")'"
-done
-want="VMLOG vcan4 T 0 R $((3 * (ticks - 1 - lag))) enter 0"
-grep -qx "$want" <<<"$log" || fail "vcan4 (IMU): expected '$want', got '$(grep '^VMLOG vcan4 ' <<<"$log")'"
-echo "fw_on_vcan: frames: vcan0..3 T $((3 * ticks + 3)) R $((3 * (ticks - lag))) each, vcan4 R $((3 * (ticks - 1 - lag))); nothing lost (emulator $lag tick(s) behind at the end)"
+summary=$(fw_vcan_check "$log" "$ticks" "$tick_us") || { echo "$summary; log: $w/vm.log"; exit 1; }
+echo "fw_on_vcan: $summary"
 echo "fw_on_vcan: ok: omnileap-fw ran start-up, stand and one jump on vcan0..4 in the VM (kernel ${VM_KVER:-of the last run}, $ticks ticks at $tick_us us); log: $w/vm.log"

@@ -34,7 +34,12 @@
 #                                     CRs and escapes stripped; APPEND: more kernel parameters,
 #                                     VM_VMLINUZ the kernel; VM_QEMU_ARGS more QEMU options (devices);
 #                                     VM_WATCH=REGEX prints matching console
-#                                     lines as they arrive); the exit status of qemu/timeout
+#                                     lines as they arrive; VM_ON_LINE=FUNC is called with
+#                                     each console line as it arrives); the exit status of
+#                                     qemu/timeout
+#   vm_add_dynamic ROOT PROGRAM...    copies PROGRAMs (dynamically linked host programs, e.g.
+#                                     can-utils' candump) into ROOT/bin with the shared
+#                                     libraries and the loader ldd names, at their host paths
 #
 # Reproducible archives (vm_pack): every file's mtime is set to
 # SOURCE_DATE_EPOCH (default: the commit time of HEAD, else 0), owners are
@@ -49,7 +54,7 @@ vm_need_tools() {
   local t
   for t in qemu-system-x86_64 busybox gzip apt-get dpkg "$@"; do
     command -v "$t" >/dev/null || {
-      echo "skipped: $t not installed (bash tools/install-deps.sh --vm: qemu-system-x86 --no-install-recommends, busybox-static, cpio)"
+      echo "skipped: $t not installed (bash tools/install-deps.sh --vm: qemu-system-x86 --no-install-recommends, busybox-static, cpio, can-utils, xz-utils)"
       exit 77
     }
   done
@@ -137,6 +142,19 @@ vm_initrd_root() {
   done
 }
 
+vm_add_dynamic() {
+  local r=$1 p f
+  shift
+  for p in "$@"; do
+    f=$(command -v "$p") || { echo "$p is not installed"; return 1; }
+    cp "$f" "$r/bin/" || return 1
+    # ldd lines: "libc.so.6 => /lib/.../libc.so.6 (0x...)" and "/lib64/ld-linux-x86-64.so.2 (0x...)".
+    for f in $(ldd "$f" | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}'); do
+      mkdir -p "$r$(dirname "$f")" && cp -L "$f" "$r$f" || { echo "cannot copy $f (a library of $p)"; return 1; }
+    done
+  done
+}
+
 vm_init_preamble() {
   cat <<'INIT'
 #!/bin/busybox sh
@@ -177,8 +195,25 @@ vm_pack() {
   [ "${PIPESTATUS[0]}" -eq 0 ] && [ -s "$out" ] || { echo "packing $r into $out failed"; return 1; }
 }
 
+# Console text without CRs and terminal escapes.
+_vm_clean() { tr -d '\r' | sed -e 's/\x1b\[[0-9;?]*[A-Za-z]//g' -e 's/\x1bc//g'; }
+
+# The complete console lines of RAW after the first $_vm_seen, to VM_WATCH
+# (printed with the seconds since T0) and VM_ON_LINE.
+_vm_feed() {
+  local raw=$1 t0=$2 n line
+  n=$(wc -l < "$raw")
+  [ "$n" -gt "$_vm_seen" ] || return 0
+  while IFS= read -r line; do
+    [ -n "${VM_WATCH:-}" ] && grep -qE -- "$VM_WATCH" <<<"$line" && echo "[+$(( $(date +%s) - t0 )) s] $line"
+    [ -n "${VM_ON_LINE:-}" ] && "$VM_ON_LINE" "$line"
+  done < <(sed -n "$((_vm_seen + 1)),${n}p" "$raw" | _vm_clean)
+  _vm_seen=$n
+}
+
 vm_boot() {
-  local initrd=$1 log=$2 limit=${3:-900} append=${4:-} rc pid t0 seen=0 n
+  local initrd=$1 log=$2 limit=${3:-900} append=${4:-} rc pid t0
+  _vm_seen=0
   # -accel tcg: a KVM guest hangs at "Booting from ROM" on these hosts.
   # -cpu max: TCG's widest CPU (AVX2 and FMA since QEMU 7.2), so a robot
   # binary built for the robot's CPU runs unchanged.
@@ -189,20 +224,19 @@ vm_boot() {
   pid=$!
   # VM_WATCH=REGEX: console lines matching it are printed as they arrive,
   # with the host's seconds since the start (progress of a long boot).
-  if [ -n "${VM_WATCH:-}" ]; then
+  # VM_ON_LINE=FUNC: every console line is passed to FUNC as it arrives
+  # (in this shell, so FUNC may keep counters), the last ones after QEMU ended.
+  if [ -n "${VM_WATCH:-}${VM_ON_LINE:-}" ]; then
     while kill -0 "$pid" 2>/dev/null; do
       sleep 1
-      n=$(wc -l < "$log.raw")
-      [ "$n" -gt "$seen" ] || continue
-      sed -n "$((seen + 1)),${n}p" "$log.raw" | tr -d '\r' | sed -e 's/\x1b\[[0-9;?]*[A-Za-z]//g' -e 's/\x1bc//g' |
-        grep -E -- "$VM_WATCH" | sed "s/^/[+$(( $(date +%s) - t0 )) s] /"
-      seen=$n
+      _vm_feed "$log.raw" "$t0"
     done
   fi
   wait "$pid"
   rc=$?
+  [ -n "${VM_WATCH:-}${VM_ON_LINE:-}" ] && _vm_feed "$log.raw" "$t0"
   # CRs and the terminal escapes of the console (the first line after boot
   # starts with them) stripped, so result lines can be matched at ^.
-  tr -d '\r' < "$log.raw" | sed -e 's/\x1b\[[0-9;?]*[A-Za-z]//g' -e 's/\x1bc//g' > "$log" && rm -f "$log.raw"
+  _vm_clean < "$log.raw" > "$log" && rm -f "$log.raw"
   return $rc
 }

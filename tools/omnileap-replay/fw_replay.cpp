@@ -201,7 +201,8 @@ int replayIntoFirmware(const Recording& rec, const FwReplayOptions& o) {
               (unsigned long long)rec.fw_frames, (unsigned long long)rec.robot_frames, program.c_str(), dwell, hold,
               o.tolerance ? "tolerance" : "exact");
   if (!rec.has_header)
-    std::printf("%s: no omnileap header: a plain candump log, ticks cut from the timestamps (%s)\n", kProg,
+    std::printf("%s: no omnileap header: a plain candump log, ticks %s (%s)\n", kProg,
+                rec.tick_time == "plain-bus" ? "counted from the firmware's bursts" : "cut from the timestamps",
                 rec.tick_time.c_str());
   if (rec.lost_at_tick >= 0)
     std::printf("%s: the log lost frames at tick %lld (a '# lost' marker): compared ticks 0..%lld only\n", kProg,

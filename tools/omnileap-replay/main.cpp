@@ -51,10 +51,12 @@ A log without an omnileap header (candump -L on the robot's interfaces):
   --map IF=BUS,...        interface -> bus (0..3 the motor buses, 4 the IMU bus), e.g.
                           --map can0=0,can1=1,can2=2,can3=3,can4=4 (also overrides the header's)
   --tick US               tick period in us (default: the header's, else 1000)
-  Ticks are cut from the timestamps. With T/R flags (candump -L -x, the firmware's
-  view) frame time - first frame's time, in periods, rounded down. Without them (a
-  capture on the wire) the frames the firmware sends (standard ID of a motor on that
-  bus) start tick k; the robot's frames that follow them are read at tick k + 1.
+  With T/R flags (candump -L -x, the firmware's view) ticks are cut from the
+  timestamps: frame time - first frame's time, in periods, rounded down. Without them
+  (a capture on the wire) ticks are counted from the frames the firmware sends
+  (standard ID of a motor on that bus): one burst per tick, each motor's frame once,
+  the mode frames first; a slot the firmware skipped under load leaves no burst. The
+  robot's frames after tick k's burst are read at tick k + 1.
   --program P, --dwell S, --repeat, --startup-hold N
                           the run the log was recorded with (as omnileap-fw's options;
                           default: the header's, else no program, 0.5 s, the config's hold)

@@ -4,9 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <set>
+#include <tuple>
+#include <vector>
 
 #include "comma_list.hpp"
 #include "drivers/actuator/actuator_bus_map.hpp"
+#include "drivers/actuator/actuator_protocol.hpp"
 #include "drivers/canlog/candump_reader.hpp"
 #include "omnileap_config.hpp"
 #include "platform/parse_number.hpp"
@@ -166,16 +170,40 @@ bool loadRecording(const std::string& path, const LoadOptions& opt, Recording& o
     return false;
   }
   out.tick_time = mode;
-  // Plain logs: the first frame the firmware sent (plain-bus) or the first
-  // frame at all (plain-directed, the firmware's own view) starts tick 0.
-  int64_t base = raws.front().rec.frame.timestamp_ns;
+  // Plain logs with T/R flags: the first frame starts tick 0.
+  const int64_t base = raws.front().rec.frame.timestamp_ns;
+  // On the wire (plain-bus): the firmware sends every motor one frame per
+  // tick, the tick's enter/exit-motor-mode frames first, in one burst, so a
+  // burst is a tick. Bursts are counted, not placed by their timestamps: a
+  // slot the firmware skipped (a late tick under load) leaves no burst, and
+  // a burst that a stall stretched stays one tick. A firmware frame starts
+  // the next tick when its (bus, ID, mode-frame-or-not) was already sent in
+  // this one, or it is a mode frame after a command of this one. The
+  // robot's frames after tick k's burst are read at tick k + 1.
+  std::vector<int64_t> wire_tick;
   if (mode == "plain-bus") {
-    for (const Raw& r : raws) {
-      auto it = map.find(r.rec.ifname);
-      if (it != map.end() && firmwareSends(amap, it->second, r.rec.frame)) {
-        base = r.rec.frame.timestamp_ns;
-        break;
+    wire_tick.assign(raws.size(), 0);
+    int64_t k = -1;
+    bool command_sent = false;
+    std::set<std::tuple<int, uint32_t, bool>> sent;
+    for (size_t i = 0; i < raws.size(); ++i) {
+      auto it = map.find(raws[i].rec.ifname);
+      if (it == map.end()) continue;  // refused below with the line
+      const can::CanFrame& frame = raws[i].rec.frame;
+      if (!firmwareSends(amap, it->second, frame)) {
+        wire_tick[i] = k + 1;
+        continue;
       }
+      const bool mode_frame = actuator::specialKind(frame) != actuator::SpecialCommand::kNone;
+      const auto key = std::make_tuple(it->second, frame.id, mode_frame);
+      if (k < 0 || sent.count(key) || (mode_frame && command_sent)) {
+        ++k;
+        sent.clear();
+        command_sent = false;
+      }
+      sent.insert(key);
+      command_sent = command_sent || !mode_frame;
+      wire_tick[i] = k;
     }
   }
   const double P = double(out.period_ns);
@@ -206,10 +234,7 @@ bool loadRecording(const std::string& path, const LoadOptions& opt, Recording& o
     } else if (mode == "plain-directed") {
       tick = int64_t(std::floor(double(ts - base) / P));
     } else {
-      // On the wire: a command at the start of tick k; the robot's frames
-      // that arrive after it are read by the firmware at tick k + 1.
-      const double x = double(ts - base) / P;
-      tick = from_fw ? int64_t(std::floor(x + 0.25)) : int64_t(std::floor(x + 0.25)) + 1;
+      tick = wire_tick[i];  // plain-bus: bursts counted (above)
     }
     if (tick < 0) tick = 0;
     if (tick > 100000000) {

@@ -1,0 +1,278 @@
+#!/usr/bin/env bash
+# make hil: the HIL cases on SocketCAN vcan, in ONE QEMU VM (Debian's RT
+# kernel, TCG; the recipe is tools/image/vm_lib.sh). Each case prints a line
+# when it starts and one when it ends (passed/FAILED, with its figures); the
+# last two lines are the time it took and "N passed, N failed".
+#
+#   bash tests/vm/hil.sh [--short] [--bin DIR] [--help]
+#
+# The cases (in this order, one VM):
+#   socketcan          the SocketCAN unit tests the host skips (SocketCan.Vcan*
+#                      of tests/unit/can_bus): every one must pass, none skip
+#   fw_vcan            omnileap-fw against omnileap-robot-emu --lockstep on
+#                      vcan0..4: start-up, stand, one jump (4000 ticks at a 20 ms
+#                      wall tick; the checks of tests/vm/fw_on_vcan.sh), while
+#                      can-utils' candump -L captures the wire
+#   replay_fw          omnileap-replay fw of that run's own --log-can log: exact
+#   replay_fw_tol      the same log, --tolerance
+#   candump_fw         the candump -L capture (no header, no T/R flags) replayed
+#                      into the firmware with --map vcan0=0,...: exact
+#   candump_fw_tol     the same capture, --tolerance
+#   replay_bus         omnileap-replay bus: the live log's firmware side onto
+#                      vcan0..4 at its recorded timing (80 s) while candump -L
+#                      counts what arrives; the wake-up lateness (max/mean/last)
+#                      is reported, not asserted
+#   replay_robot       omnileap-replay robot answers omnileap-fw on vcan0..4 with
+#                      the stand golden (tests/data/replay/stand.log.xz, recorded
+#                      on the host): every tick answered, 0 frames differed
+#   canplayer_robot    can-utils' canplayer plays the stand golden's firmware side
+#                      (its T lines) onto vcan0..4 into omnileap-replay robot: every
+#                      frame arrives as recorded
+# --short (make test): socketcan and replay_robot_short (the stand golden's
+#   first 300 ticks: start-up and the first stand ticks).
+# --bin DIR: the static binaries omnileap-fw, omnileap-robot-emu,
+#   omnileap-replay, can_bus_test (default build/hil/bin; make hil links them
+#   from the check objects, so a log recorded in the VM replays exactly).
+# Work files: build/hil/vm (build/hil/vm-short), console log vm.log there.
+# Exit 0 = every case passed, 1 = a case failed, 2 = usage, 77 = the VM
+# cannot be prepared (qemu, busybox, can-utils or the kernel missing; the
+# reason on the last line).
+set -u
+short=0
+bin=build/hil/bin
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --short) short=1; shift ;;
+    --bin) bin=${2:-}; [ -n "$bin" ] || { echo "hil.sh: --bin needs a directory" >&2; exit 2; }; shift 2 ;;
+    --help|-h) sed -n 2,39p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "hil.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
+  esac
+done
+cd "$(dirname "$0")/../.." || exit 2
+. tools/image/vm_lib.sh
+. tests/vm/fw_vcan_case.sh
+t_start=$(date +%s)
+w=build/hil/vm
+[ $short -eq 1 ] && w=build/hil/vm-short
+
+if [ $short -eq 1 ]; then
+  cases=(socketcan replay_robot_short)
+  vm_need_tools cpio xz
+else
+  cases=(socketcan fw_vcan replay_fw replay_fw_tol candump_fw candump_fw_tol replay_bus replay_robot canplayer_robot)
+  vm_need_tools cpio xz candump canplayer ldd
+fi
+for b in omnileap-fw omnileap-robot-emu omnileap-replay can_bus_test; do
+  [ -x "$bin/$b" ] || { echo "skipped: $bin/$b not built (make hil links it)"; exit 77; }
+done
+vm_fetch_kernel
+mkdir -p "$w" || { echo "cannot create $w"; exit 1; }
+
+# ---- the golden the robot cases answer with, and its run's options
+golden=tests/data/replay/stand.log.xz
+r=$w/initrd
+vm_initrd_root "$r" || exit 1
+mkdir -p "$r/data"
+cp "$bin/omnileap-fw" "$bin/omnileap-robot-emu" "$bin/omnileap-replay" "$bin/can_bus_test" "$r/bin/" || exit 1
+xz -dc "$golden" > "$r/data/stand.log" || { echo "cannot decompress $golden"; exit 1; }
+g_ticks=$(awk '/^# command:/{for (i = 1; i <= NF; i++) if ($i == "--ticks") print $(i + 1)}' "$r/data/stand.log")
+g_fw_frames=$(grep -c ' T$' "$r/data/stand.log")
+[[ "$g_ticks" =~ ^[0-9]+$ ]] && grep -qx '# program: none' "$r/data/stand.log" ||
+  { echo "$golden: expected a header with --ticks N and no program"; exit 1; }
+[ $short -eq 1 ] || vm_add_dynamic "$r" candump canplayer || exit 1
+
+# ---- the cases: c_<name>_desc, c_<name>_init (its /init lines), c_<name>_check TEXT
+# (its console lines; prints the summary, returns 1 on failure)
+ticks=4000 tick_us=20000
+vcans=vcan0,vcan1,vcan2,vcan3,vcan4
+gmap="vcan0=sim0 vcan1=sim1 vcan2=sim2 vcan3=sim3 vcan4=sim4"
+rc_of() { sed -n "s/^VMRESULT $1 \([0-9]*\).*/\1/p" <<<"$2" | head -1; }
+
+c_socketcan_desc="the SocketCAN unit tests the host skips (can_bus_test --gtest_filter=SocketCan.Vcan*)"
+c_socketcan_init() {
+  # vcan0 and vcan2 up, vcan1 created and left down (the down-interface
+  # case); VcanRemovedWhileOpenStopsTheBus deletes vcan2; then vcan0..4 up
+  # for the cases that follow.
+  vm_add_vcan 0 2
+  cat <<'INIT'
+ip link add dev vcan1 type vcan
+/bin/can_bus_test --gtest_color=no --gtest_filter='SocketCan.Vcan*' > /tmp/ut.out 2>&1; echo "VMRESULT socketcan $?"
+grep -E '^\[ +(OK|FAILED|SKIPPED|PASSED) +\]' /tmp/ut.out; grep -A4 'Failure$' /tmp/ut.out | head -30
+ip link del dev vcan2 2>/dev/null; ip link set up vcan1
+INIT
+  vm_add_vcan 2 3 4
+}
+c_socketcan_check() {
+  local want n
+  want=$(grep -c '^TEST(SocketCan, Vcan' tests/unit/can_bus/socketcan_test.cpp)
+  n=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) tests\{0,1\}\..*/\1/p' <<<"$1")
+  [ "$(rc_of socketcan "$1")" = 0 ] || { echo "can_bus_test exited $(rc_of socketcan "$1")"; return 1; }
+  ! grep -q '^\[  SKIPPED ' <<<"$1" || { echo "skipped: $(grep '^\[  SKIPPED ' <<<"$1" | head -3 | tr '\n' ' ')"; return 1; }
+  [ "${n:-0}" = "$want" ] || { echo "$n tests passed, $want in socketcan_test.cpp"; return 1; }
+  echo "$n of $n SocketCan.Vcan* tests passed, 0 skipped"
+}
+
+c_fw_vcan_desc="omnileap-fw vs omnileap-robot-emu --lockstep on vcan0..4: start-up, stand, one jump ($ticks ticks at $tick_us us), candump -L capturing"
+c_fw_vcan_init() { fw_vcan_init "$ticks" "$tick_us" /tmp/cand.log; }
+c_fw_vcan_check() {
+  local s
+  s=$(fw_vcan_check "$1" "$ticks" "$tick_us") || { echo "${s#FAIL: }"; return 1; }
+  local cap
+  cap=$(sed -n 's/^VMLOG capture \([0-9]*\) lines/\1/p' <<<"$1")
+  [ "${cap:-0}" -gt 0 ] || { echo "candump -L captured nothing"; return 1; }
+  echo "$(grep -E '^omnileap-fw: [0-9]+ ticks' <<<"$1" | cut -d';' -f1-2 | sed 's/^omnileap-fw: //'); $s; candump -L: $cap frames"
+}
+
+c_replay_fw_desc="omnileap-replay fw of the live run's --log-can log, exact"
+c_replay_fw_init() { replay_fw_lines replay_fw "/tmp/fw.log"; }
+c_replay_fw_check() { replay_check replay_fw "$1" "MATCH: $ticks ticks"; }
+c_replay_fw_tol_desc="omnileap-replay fw of the live run's log, --tolerance"
+c_replay_fw_tol_init() { replay_fw_lines replay_fw_tol "/tmp/fw.log --tolerance"; }
+c_replay_fw_tol_check() { replay_check replay_fw_tol "$1" "within tolerance .*: $ticks ticks"; }
+c_candump_fw_desc="omnileap-replay fw of the candump -L capture (--map vcan0=0,..., no T/R flags), exact"
+cmap="--map vcan0=0,vcan1=1,vcan2=2,vcan3=3,vcan4=4 --program 0:0.1 --startup-hold 5"
+c_candump_fw_init() { replay_fw_lines candump_fw "/tmp/cand.log $cmap"; }
+c_candump_fw_check() { replay_check candump_fw "$1" "MATCH: $ticks ticks"; }
+c_candump_fw_tol_desc="omnileap-replay fw of the candump -L capture, --tolerance"
+c_candump_fw_tol_init() { replay_fw_lines candump_fw_tol "/tmp/cand.log $cmap --tolerance"; }
+c_candump_fw_tol_check() { replay_check candump_fw_tol "$1" "within tolerance .*: $ticks ticks"; }
+replay_fw_lines() { # NAME ARGS
+  cat <<INIT
+t0=\$(date +%s)
+/bin/omnileap-replay fw $2 > /tmp/$1.out 2>&1; echo "VMRESULT $1 \$? wall \$(( \$(date +%s) - t0 )) s"
+grep -E '^omnileap-replay' /tmp/$1.out | tail -n 4
+INIT
+}
+replay_check() { # NAME TEXT REGEX: exit 0 and the result line
+  local res
+  res=$(grep -E '^omnileap-replay fw: (MATCH|within|DIFFERENT|first difference|beyond)' <<<"$2" | tail -1)
+  [ "$(rc_of "$1" "$2")" = 0 ] || { echo "exit $(rc_of "$1" "$2"): ${res:-$(grep '^omnileap-replay' <<<"$2" | tail -1)}"; return 1; }
+  grep -qE "^omnileap-replay fw: $3" <<<"$2" || { echo "expected '$3': $res"; return 1; }
+  echo "${res#omnileap-replay fw: } (wall $(sed -n "s/^VMRESULT $1 0 wall //p" <<<"$2"))"
+}
+
+c_replay_bus_desc="omnileap-replay bus: the live log's firmware side onto vcan0..4 at its recorded timing, candump -L counting"
+c_replay_bus_init() {
+  cat <<INIT
+candump -L vcan0 vcan1 vcan2 vcan3 vcan4 > /tmp/bus.cap 2>/tmp/candump.err & cd_pid=\$!; sleep 0.5
+/bin/omnileap-replay bus /tmp/fw.log --can $vcans > /tmp/bus.out 2>&1; echo "VMRESULT replay_bus \$?"
+sleep 0.5; kill \$cd_pid; wait \$cd_pid 2>/dev/null
+cat /tmp/bus.out; echo "VMLOG bus capture \$(wc -l < /tmp/bus.cap) frames, \$(grep -c FFFFFFFFFFFFFFFC /tmp/bus.cap) enter"
+echo "VMLOG bus in log \$(grep -c ' T\$' /tmp/fw.log)"
+INIT
+}
+c_replay_bus_check() {
+  local sent cap want
+  want=$(sed -n 's/^VMLOG bus in log \([0-9]*\)/\1/p' <<<"$1")
+  sent=$(sed -n 's/^omnileap-replay bus: \([0-9]*\) frames sent.*/\1/p' <<<"$1")
+  cap=$(sed -n 's/^VMLOG bus capture \([0-9]*\) frames.*/\1/p' <<<"$1")
+  [ "$(rc_of replay_bus "$1")" = 0 ] || { echo "exit $(rc_of replay_bus "$1"): $(grep '^omnileap-replay' <<<"$1" | tail -1)"; return 1; }
+  [ -n "$want" ] && [ "$sent" = "$want" ] || { echo "$sent frames sent, the log has $want"; return 1; }
+  grep -q ', 0 refused;' <<<"$1" || { echo "frames refused: $(grep '^omnileap-replay bus:' <<<"$1")"; return 1; }
+  [ "$cap" = "$want" ] || { echo "candump -L saw $cap of the $want frames"; return 1; }
+  echo "$sent frames sent, $cap seen by candump -L; $(grep -o 'lateness of .*' <<<"$1" | head -1)"
+}
+
+c_replay_robot_desc="omnileap-replay robot answers omnileap-fw on vcan0..4 with the stand golden ($g_ticks ticks at $tick_us us)"
+c_replay_robot_init() { robot_lines replay_robot "$g_ticks"; }
+c_replay_robot_check() { robot_check replay_robot "$1" "$g_ticks"; }
+c_replay_robot_short_desc="omnileap-replay robot answers omnileap-fw on vcan0..4 with the stand golden's first 300 ticks (at $tick_us us)"
+c_replay_robot_short_init() { robot_lines replay_robot_short 300; }
+c_replay_robot_short_check() { robot_check replay_robot_short "$1" 300; }
+robot_lines() { # NAME FW_TICKS
+  cat <<INIT
+/bin/omnileap-replay robot /data/stand.log --can $vcans > /tmp/rr.out 2>&1 & rr=\$!
+n=0; while ! grep -q '^ready' /tmp/rr.out && [ \$n -lt 300 ]; do sleep 0.1; n=\$((n + 1)); done
+/bin/omnileap-fw --can $vcans --startup-hold 5 --ticks $2 --tick-us $tick_us --no-overrun-safe --no-rt > /tmp/rfw.out 2>&1; echo "VMRESULT $1-fw \$?"
+sleep 1; kill \$rr 2>/dev/null; wait \$rr; echo "VMRESULT $1 \$?"
+grep -E '^omnileap-fw: [0-9]+ ticks|safe state:' /tmp/rfw.out; grep -E '^omnileap-replay' /tmp/rr.out
+INIT
+}
+robot_check() { # NAME TEXT FW_TICKS
+  local res
+  res=$(grep '^omnileap-replay robot: ' <<<"$2")
+  [ "$(rc_of "$1-fw" "$2")" = 0 ] || { echo "omnileap-fw exited $(rc_of "$1-fw" "$2"): $(grep -E 'safe state:|ticks, mode' <<<"$2" | head -2 | tr '\n' ' ')"; return 1; }
+  grep -qE "^omnileap-fw: $3 ticks, mode run, .*safe state never" <<<"$2" || { echo "the firmware did not end in run mode without the safe state"; return 1; }
+  [ "$(rc_of "$1" "$2")" = 0 ] || { echo "omnileap-replay robot exited $(rc_of "$1" "$2"): ${res#omnileap-replay robot: }"; return 1; }
+  grep -qE "^omnileap-replay robot: $3 of $g_ticks recorded ticks answered .* 0 differed from the recording" <<<"$2" ||
+    { echo "expected $3 ticks answered, 0 differed: ${res#omnileap-replay robot: }"; return 1; }
+  echo "${res#omnileap-replay robot: }"
+}
+
+c_canplayer_robot_desc="canplayer plays the stand golden's firmware side (its T lines) onto vcan0..4 into omnileap-replay robot"
+c_canplayer_robot_init() {
+  cat <<INIT
+grep ' T\$' /data/stand.log > /tmp/stand_fw.log
+/bin/omnileap-replay robot /data/stand.log --can $vcans > /tmp/cr.out 2>&1 & rr=\$!
+n=0; while ! grep -q '^ready' /tmp/cr.out && [ \$n -lt 300 ]; do sleep 0.1; n=\$((n + 1)); done
+t0=\$(date +%s)
+canplayer -I /tmp/stand_fw.log $gmap; echo "VMRESULT canplayer \$? wall \$(( \$(date +%s) - t0 )) s"
+sleep 1; kill \$rr 2>/dev/null; wait \$rr; echo "VMRESULT canplayer_robot \$?"
+grep -E '^omnileap-replay' /tmp/cr.out
+INIT
+}
+c_canplayer_robot_check() {
+  local res
+  res=$(grep '^omnileap-replay robot: ' <<<"$1")
+  [ "$(rc_of canplayer "$1")" = 0 ] || { echo "canplayer exited $(rc_of canplayer "$1")"; return 1; }
+  [ "$(rc_of canplayer_robot "$1")" = 0 ] || { echo "omnileap-replay robot exited $(rc_of canplayer_robot "$1"): ${res#omnileap-replay robot: }"; return 1; }
+  grep -qE "^omnileap-replay robot: $g_ticks of $g_ticks recorded ticks answered .* $g_fw_frames frames from the firmware, 0 differed" <<<"$1" ||
+    { echo "expected all $g_ticks ticks and $g_fw_frames frames, 0 differed: ${res#omnileap-replay robot: }"; return 1; }
+  echo "canplayer $(sed -n 's/^VMRESULT canplayer 0 //p' <<<"$1"); ${res#omnileap-replay robot: }"
+}
+
+# ---- /init: each case between "HILCASE begin NAME" and "HILCASE end NAME"
+{
+  vm_init_preamble
+  echo 'echo "HILCASE up"'
+  for c in "${cases[@]}"; do
+    echo "echo 'HILCASE begin $c'"
+    "c_${c}_init"
+    echo "echo 'HILCASE end $c'"
+  done
+  echo 'echo "HILCASE done"'
+  echo 'poweroff -f'
+} > "$r/init"
+chmod +x "$r/init"
+vm_pack "$r" "$w/initrd.gz" || exit 1
+
+# ---- boot; the host judges each case as its end line arrives
+passed=0 failed=0 cur= sect= t_case=0 k=0 up=0
+declare -A ended=()
+since() { echo "$(( $(date +%s) - $1 )) s"; }
+on_line() {
+  local line=$1 desc verdict
+  case "$line" in
+    "HILCASE up") up=1; echo "hil: VM up after $(since "$t_boot")" ;;
+    "HILCASE begin "*)
+      cur=${line#HILCASE begin }; sect=; t_case=$(date +%s); k=$((k + 1))
+      desc=c_${cur}_desc
+      echo "hil: [$k/${#cases[@]}] $cur: ${!desc} ..." ;;
+    "HILCASE end "*)
+      [ -n "$cur" ] || return 0
+      if verdict=$("c_${cur}_check" "$sect"); then
+        passed=$((passed + 1)); echo "hil: [$k/${#cases[@]}] $cur: passed ($(since "$t_case")): $verdict"
+      else
+        failed=$((failed + 1)); echo "hil: [$k/${#cases[@]}] $cur: FAILED ($(since "$t_case")): $verdict"
+        grep -v '^\s*$' <<<"$sect" | tail -n 8 | sed 's/^/    /'
+      fi
+      ended[$cur]=1; cur= ;;
+    *) [ -n "$cur" ] && sect+="$line"$'\n' ;;
+  esac
+  return 0
+}
+limit=1800; [ $short -eq 1 ] && limit=600
+echo "hil: booting one VM (QEMU TCG, 2 vCPUs, kernel $VM_KVER), ${#cases[@]} cases; console log $w/vm.log"
+t_boot=$(date +%s)
+VM_ON_LINE=on_line vm_boot "$w/initrd.gz" "$w/vm.log" "$limit"
+vrc=$?
+[ $up -eq 1 ] || echo "hil: the VM did not come up (QEMU exit $vrc); $(grep -m1 -iE 'panic|error' "$w/vm.log")"
+for c in "${cases[@]}"; do
+  [ -n "${ended[$c]:-}" ] && continue
+  failed=$((failed + 1))
+  echo "hil: $c: FAILED: did not finish (QEMU exit $vrc$( [ $vrc -eq 124 ] && echo ", the VM's ${limit} s limit")); log: $w/vm.log"
+done
+t_end=$(date +%s)
+echo "hil: $((t_end - t_start)) s ($((t_boot - t_start)) s preparing, $((t_end - t_boot)) s in the VM)"
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]
