@@ -3,13 +3,14 @@
 # output. Sourced (from the repository root) by tests/vm/fw_on_vcan.sh and
 # tests/vm/hil.sh (make hil), so both run and judge the same case.
 #
-#   fw_vcan_init TICKS TICK_US [CAPTURE]
+#   fw_vcan_init TICKS TICK_US [CAPTURE [RT_OPTIONS]]
 #     prints /init lines: /bin/omnileap-robot-emu --can vcan0,...,vcan4
 #     --lockstep, then /bin/omnileap-fw on them (--startup-hold 5 --program
-#     0:0.1 --ticks TICKS --tick-us TICK_US --no-overrun-safe --no-rt
-#     --log-can /tmp/fw.log), its "VMRESULT fw" and "VMLOG" frame counts;
-#     with CAPTURE, can-utils' candump -L records vcan0..4 into CAPTURE
-#     during the run (a capture on the wire: both sides, no T/R flags).
+#     0:0.1 --ticks TICKS --tick-us TICK_US --no-overrun-safe RT_OPTIONS
+#     --log-can /tmp/fw.log; RT_OPTIONS default --no-rt), its "VMRESULT fw"
+#     and "VMLOG" frame counts; with CAPTURE, can-utils' candump -L records
+#     vcan0..4 into CAPTURE during the run (a capture on the wire: both
+#     sides, no T/R flags).
 #   fw_vcan_check TEXT TICKS TICK_US
 #     the checks on that console TEXT; returns 1 after one "FAIL: ..." line,
 #     else prints the frame counts and returns 0.
@@ -21,7 +22,7 @@
 # slowness cannot starve the firmware of replies.
 
 fw_vcan_init() {
-  local ticks=$1 tick_us=$2 capture=${3:-}
+  local ticks=$1 tick_us=$2 capture=${3:-} rt=${4:---no-rt}
   cat <<INIT
 /bin/omnileap-robot-emu --can vcan0,vcan1,vcan2,vcan3,vcan4 --lockstep > /tmp/emu.out 2>&1 &
 emu=\$!
@@ -30,7 +31,7 @@ INIT
   [ -n "$capture" ] && echo "candump -L vcan0 vcan1 vcan2 vcan3 vcan4 > $capture 2>/tmp/candump.err & cd_pid=\$!; sleep 0.5"
   cat <<INIT
 t0=\$(date +%s)
-/bin/omnileap-fw --can vcan0,vcan1,vcan2,vcan3,vcan4 --startup-hold 5 --program 0:0.1 --ticks $ticks --tick-us $tick_us --no-overrun-safe --no-rt --log-can /tmp/fw.log
+/bin/omnileap-fw --can vcan0,vcan1,vcan2,vcan3,vcan4 --startup-hold 5 --program 0:0.1 --ticks $ticks --tick-us $tick_us --no-overrun-safe $rt --log-can /tmp/fw.log
 echo "VMRESULT fw \$? wall \$(( \$(date +%s) - t0 )) s"
 sleep 0.5
 INIT

@@ -7,8 +7,9 @@
 #   bash tests/vm/hil.sh [--short] [--bin DIR] [--help]
 #
 # The cases (in this order, one VM):
-#   socketcan          the SocketCAN unit tests the host skips (SocketCan.Vcan*
-#                      of tests/unit/can_bus): every one must pass, none skip
+#   socketcan          the SocketCAN unit tests the host skips (SocketCan.* of
+#                      tests/unit/can_bus but OpenWithoutSocketCan..., which needs
+#                      a kernel without SocketCAN): every one must pass, none skip
 #   fw_vcan            omnileap-fw against omnileap-robot-emu --lockstep on
 #                      vcan0..4: start-up, stand, one jump (4000 ticks at a 20 ms
 #                      wall tick; the checks of tests/vm/fw_on_vcan.sh), while
@@ -22,17 +23,20 @@
 #                      vcan0..4 at its recorded timing (80 s) while candump -L
 #                      counts what arrives; the wake-up lateness (max/mean/last)
 #                      is reported, not asserted
+#   bus_robot          omnileap-replay bus plays the stand golden's firmware side
+#                      at its recorded 1 kHz timing into omnileap-replay robot: every
+#                      frame arrives as recorded; the lateness is reported
 #   replay_robot       omnileap-replay robot answers omnileap-fw on vcan0..4 with
 #                      the stand golden (tests/data/replay/stand.log.xz, recorded
 #                      on the host): every tick answered, 0 frames differed
 #   canplayer_robot    can-utils' canplayer plays the stand golden's firmware side
 #                      (its T lines) onto vcan0..4 into omnileap-replay robot: every
 #                      frame arrives as recorded
-# --short (make test): socketcan and replay_robot_short (the stand golden's
-#   first 300 ticks: start-up and the first stand ticks).
-# --bin DIR: the static binaries omnileap-fw, omnileap-robot-emu,
-#   omnileap-replay, can_bus_test (default build/hil/bin; make hil links them
-#   from the check objects, so a log recorded in the VM replays exactly).
+# --short (make test): socketcan and bus_robot.
+# --bin DIR: the static binaries omnileap-fw, omnileap-replay, can_bus_test
+#   (linked from the check objects, so a log recorded in the VM replays
+#   exactly) and omnileap-robot-emu (not with --short); default build/hil/bin,
+#   where make hil links them (tests/vm/rules.mk).
 # Work files: build/hil/vm (build/hil/vm-short), console log vm.log there.
 # Exit 0 = every case passed, 1 = a case failed, 2 = usage, 77 = the VM
 # cannot be prepared (qemu, busybox, can-utils or the kernel missing; the
@@ -44,7 +48,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --short) short=1; shift ;;
     --bin) bin=${2:-}; [ -n "$bin" ] || { echo "hil.sh: --bin needs a directory" >&2; exit 2; }; shift 2 ;;
-    --help|-h) sed -n 2,39p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --help|-h) sed -n 2,43p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "hil.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -56,13 +60,15 @@ w=build/hil/vm
 [ $short -eq 1 ] && w=build/hil/vm-short
 
 if [ $short -eq 1 ]; then
-  cases=(socketcan replay_robot_short)
+  cases=(socketcan bus_robot)
   vm_need_tools cpio xz
 else
-  cases=(socketcan fw_vcan replay_fw replay_fw_tol candump_fw candump_fw_tol replay_bus replay_robot canplayer_robot)
+  cases=(socketcan fw_vcan replay_fw replay_fw_tol candump_fw candump_fw_tol replay_bus bus_robot replay_robot canplayer_robot)
   vm_need_tools cpio xz candump canplayer ldd
 fi
-for b in omnileap-fw omnileap-robot-emu omnileap-replay can_bus_test; do
+need_bins="omnileap-fw omnileap-replay can_bus_test"
+[ $short -eq 1 ] || need_bins+=" omnileap-robot-emu"
+for b in $need_bins; do
   [ -x "$bin/$b" ] || { echo "skipped: $bin/$b not built (make hil links it)"; exit 77; }
 done
 vm_fetch_kernel
@@ -73,7 +79,7 @@ golden=tests/data/replay/stand.log.xz
 r=$w/initrd
 vm_initrd_root "$r" || exit 1
 mkdir -p "$r/data"
-cp "$bin/omnileap-fw" "$bin/omnileap-robot-emu" "$bin/omnileap-replay" "$bin/can_bus_test" "$r/bin/" || exit 1
+for b in $need_bins; do cp "$bin/$b" "$r/bin/" || exit 1; done
 xz -dc "$golden" > "$r/data/stand.log" || { echo "cannot decompress $golden"; exit 1; }
 g_ticks=$(awk '/^# command:/{for (i = 1; i <= NF; i++) if ($i == "--ticks") print $(i + 1)}' "$r/data/stand.log")
 g_fw_frames=$(grep -c ' T$' "$r/data/stand.log")
@@ -88,15 +94,16 @@ vcans=vcan0,vcan1,vcan2,vcan3,vcan4
 gmap="vcan0=sim0 vcan1=sim1 vcan2=sim2 vcan3=sim3 vcan4=sim4"
 rc_of() { sed -n "s/^VMRESULT $1 \([0-9]*\).*/\1/p" <<<"$2" | head -1; }
 
-c_socketcan_desc="the SocketCAN unit tests the host skips (can_bus_test --gtest_filter=SocketCan.Vcan*)"
+ut_skip_here=SocketCan.OpenWithoutSocketCanNamesInterfaceAndCause  # needs a kernel without SocketCAN: runs on the host
+c_socketcan_desc="the SocketCAN unit tests the host skips (can_bus_test SocketCan.*, but the one that needs a kernel without SocketCAN)"
 c_socketcan_init() {
   # vcan0 and vcan2 up, vcan1 created and left down (the down-interface
   # case); VcanRemovedWhileOpenStopsTheBus deletes vcan2; then vcan0..4 up
   # for the cases that follow.
   vm_add_vcan 0 2
-  cat <<'INIT'
+  sed "s/UT_SKIP_HERE/$ut_skip_here/" <<'INIT'
 ip link add dev vcan1 type vcan
-/bin/can_bus_test --gtest_color=no --gtest_filter='SocketCan.Vcan*' > /tmp/ut.out 2>&1; echo "VMRESULT socketcan $?"
+/bin/can_bus_test --gtest_color=no --gtest_filter='SocketCan.*-UT_SKIP_HERE' > /tmp/ut.out 2>&1; echo "VMRESULT socketcan $?"
 grep -E '^\[ +(OK|FAILED|SKIPPED|PASSED) +\]' /tmp/ut.out; grep -A4 'Failure$' /tmp/ut.out | head -30
 ip link del dev vcan2 2>/dev/null; ip link set up vcan1
 INIT
@@ -104,16 +111,21 @@ INIT
 }
 c_socketcan_check() {
   local want n
-  want=$(grep -c '^TEST(SocketCan, Vcan' tests/unit/can_bus/socketcan_test.cpp)
+  want=$(( $(grep -c '^TEST(SocketCan, ' tests/unit/can_bus/socketcan_test.cpp) - 1 ))
   n=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) tests\{0,1\}\..*/\1/p' <<<"$1")
   [ "$(rc_of socketcan "$1")" = 0 ] || { echo "can_bus_test exited $(rc_of socketcan "$1")"; return 1; }
   ! grep -q '^\[  SKIPPED ' <<<"$1" || { echo "skipped: $(grep '^\[  SKIPPED ' <<<"$1" | head -3 | tr '\n' ' ')"; return 1; }
   [ "${n:-0}" = "$want" ] || { echo "$n tests passed, $want in socketcan_test.cpp"; return 1; }
-  echo "$n of $n SocketCan.Vcan* tests passed, 0 skipped"
+  echo "$n of $n SocketCan tests passed, 0 skipped ($ut_skip_here runs on the host)"
 }
 
 c_fw_vcan_desc="omnileap-fw vs omnileap-robot-emu --lockstep on vcan0..4: start-up, stand, one jump ($ticks ticks at $tick_us us), candump -L capturing"
-c_fw_vcan_init() { fw_vcan_init "$ticks" "$tick_us" /tmp/cand.log; }
+# The firmware at SCHED_FIFO on the one vCPU (--cpu 0, not --no-rt): nothing
+# runs inside its tick, so a frame reaches it before its can_rx or after its
+# can_tx, never in between, and the order on the wire (the candump -L
+# capture) is the order the firmware read in.
+fw_rt="--cpu 0"
+c_fw_vcan_init() { fw_vcan_init "$ticks" "$tick_us" /tmp/cand.log "$fw_rt"; }
 c_fw_vcan_check() {
   local s
   s=$(fw_vcan_check "$1" "$ticks" "$tick_us") || { echo "${s#FAIL: }"; return 1; }
@@ -176,14 +188,11 @@ c_replay_bus_check() {
 c_replay_robot_desc="omnileap-replay robot answers omnileap-fw on vcan0..4 with the stand golden ($g_ticks ticks at $tick_us us)"
 c_replay_robot_init() { robot_lines replay_robot "$g_ticks"; }
 c_replay_robot_check() { robot_check replay_robot "$1" "$g_ticks"; }
-c_replay_robot_short_desc="omnileap-replay robot answers omnileap-fw on vcan0..4 with the stand golden's first 300 ticks (at $tick_us us)"
-c_replay_robot_short_init() { robot_lines replay_robot_short 300; }
-c_replay_robot_short_check() { robot_check replay_robot_short "$1" 300; }
 robot_lines() { # NAME FW_TICKS
   cat <<INIT
 /bin/omnileap-replay robot /data/stand.log --can $vcans > /tmp/rr.out 2>&1 & rr=\$!
 n=0; while ! grep -q '^ready' /tmp/rr.out && [ \$n -lt 300 ]; do sleep 0.1; n=\$((n + 1)); done
-/bin/omnileap-fw --can $vcans --startup-hold 5 --ticks $2 --tick-us $tick_us --no-overrun-safe --no-rt > /tmp/rfw.out 2>&1; echo "VMRESULT $1-fw \$?"
+/bin/omnileap-fw --can $vcans --startup-hold 5 --ticks $2 --tick-us $tick_us --no-overrun-safe $fw_rt > /tmp/rfw.out 2>&1; echo "VMRESULT $1-fw \$?"
 sleep 1; kill \$rr 2>/dev/null; wait \$rr; echo "VMRESULT $1 \$?"
 grep -E '^omnileap-fw: [0-9]+ ticks|safe state:' /tmp/rfw.out; grep -E '^omnileap-replay' /tmp/rr.out
 INIT
@@ -197,6 +206,28 @@ robot_check() { # NAME TEXT FW_TICKS
   grep -qE "^omnileap-replay robot: $3 of $g_ticks recorded ticks answered .* 0 differed from the recording" <<<"$2" ||
     { echo "expected $3 ticks answered, 0 differed: ${res#omnileap-replay robot: }"; return 1; }
   echo "${res#omnileap-replay robot: }"
+}
+
+c_bus_robot_desc="omnileap-replay bus plays the stand golden's firmware side at its recorded 1 kHz timing onto vcan0..4 into omnileap-replay robot"
+c_bus_robot_init() {
+  cat <<INIT
+/bin/omnileap-replay robot /data/stand.log --can $vcans > /tmp/br.out 2>&1 & rr=\$!
+n=0; while ! grep -q '^ready' /tmp/br.out && [ \$n -lt 300 ]; do sleep 0.1; n=\$((n + 1)); done
+/bin/omnileap-replay bus /data/stand.log --can $vcans > /tmp/bb.out 2>&1; echo "VMRESULT bus_robot-bus \$?"
+sleep 1; kill \$rr 2>/dev/null; wait \$rr; echo "VMRESULT bus_robot \$?"
+grep -h '^omnileap-replay' /tmp/bb.out /tmp/br.out
+INIT
+}
+c_bus_robot_check() {
+  local res bus
+  res=$(grep '^omnileap-replay robot: ' <<<"$1")
+  bus=$(grep '^omnileap-replay bus: ' <<<"$1")
+  [ "$(rc_of bus_robot-bus "$1")" = 0 ] || { echo "omnileap-replay bus exited $(rc_of bus_robot-bus "$1"): $(grep '^omnileap-replay bus' <<<"$1" | tail -1)"; return 1; }
+  grep -q "^omnileap-replay bus: $g_fw_frames frames sent (fw side.*, 0 refused" <<<"$1" || { echo "not the golden's $g_fw_frames frames sent: $bus"; return 1; }
+  [ "$(rc_of bus_robot "$1")" = 0 ] || { echo "omnileap-replay robot exited $(rc_of bus_robot "$1"): ${res#omnileap-replay robot: }"; return 1; }
+  grep -qE "^omnileap-replay robot: $g_ticks of $g_ticks recorded ticks answered .* $g_fw_frames frames from the firmware, 0 differed" <<<"$1" ||
+    { echo "expected all $g_ticks ticks and $g_fw_frames frames, 0 differed: ${res#omnileap-replay robot: }"; return 1; }
+  echo "$g_fw_frames frames sent, all received as recorded; $(grep -o 'lateness of .*' <<<"$bus")"
 }
 
 c_canplayer_robot_desc="canplayer plays the stand golden's firmware side (its T lines) onto vcan0..4 into omnileap-replay robot"
@@ -224,6 +255,10 @@ c_canplayer_robot_check() {
 # ---- /init: each case between "HILCASE begin NAME" and "HILCASE end NAME"
 {
   vm_init_preamble
+  # 16 MB socket receive buffers (the default holds a few hundred frames):
+  # a receiver on the one vCPU that falls behind a 1 kHz sender (TCG) then
+  # catches up instead of losing frames.
+  echo 'echo 16777216 > /proc/sys/net/core/rmem_max; echo 16777216 > /proc/sys/net/core/rmem_default'
   echo 'echo "HILCASE up"'
   for c in "${cases[@]}"; do
     echo "echo 'HILCASE begin $c'"
@@ -262,9 +297,14 @@ on_line() {
   return 0
 }
 limit=1800; [ $short -eq 1 ] && limit=600
-echo "hil: booting one VM (QEMU TCG, 2 vCPUs, kernel $VM_KVER), ${#cases[@]} cases; console log $w/vm.log"
+echo "hil: booting one VM (QEMU TCG, 1 vCPU, kernel $VM_KVER), ${#cases[@]} cases; console log $w/vm.log"
 t_boot=$(date +%s)
-VM_ON_LINE=on_line vm_boot "$w/initrd.gz" "$w/vm.log" "$limit"
+# One vCPU: the firmware and the emulator (or replay) it waits for cannot be
+# scheduled apart by a loaded host (with two, one vCPU thread descheduled
+# for 100 ms while the other runs trips the firmware's 5-tick reply
+# watchdog at a 20 ms wall tick); a stall of the whole VM only makes the
+# firmware skip slots.
+VM_SMP=1 VM_ON_LINE=on_line vm_boot "$w/initrd.gz" "$w/vm.log" "$limit"
 vrc=$?
 [ $up -eq 1 ] || echo "hil: the VM did not come up (QEMU exit $vrc); $(grep -m1 -iE 'panic|error' "$w/vm.log")"
 for c in "${cases[@]}"; do

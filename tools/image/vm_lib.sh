@@ -30,7 +30,7 @@
 #   vm_add_vcan N...                  prints /init lines creating and raising vcanN
 #   vm_pack ROOT OUT                  reproducible newc cpio + gzip of ROOT into OUT (below)
 #   vm_boot INITRD LOG [TIMEOUT_S] [APPEND]
-#                                     boots it (TCG, 2 vCPUs, 512 MB, serial console to LOG,
+#                                     boots it (TCG, VM_SMP vCPUs (default 2), 512 MB, serial console to LOG,
 #                                     CRs and escapes stripped; APPEND: more kernel parameters,
 #                                     VM_VMLINUZ the kernel; VM_QEMU_ARGS more QEMU options (devices);
 #                                     VM_WATCH=REGEX prints matching console
@@ -70,6 +70,9 @@ vm_fetch_kernel() {
   else
     VM_KPKG=$(apt-cache depends linux-image-rt-amd64 2>/dev/null | awk '/Depends: linux-image/{print $2; exit}')
     [ -n "$VM_KPKG" ] || { echo "skipped: apt-cache knows no linux-image-rt-amd64 (apt-get update?)"; exit 77; }
+    # One fetch at a time (make test runs several VM tests together): the
+    # others wait for the lock, then find the .deb and the unpacked tree.
+    exec {_vm_lock}>"$dir/.fetch.lock" && flock "$_vm_lock"
     VM_KDEB=$(ls "$dir/$VM_KPKG"_*.deb 2>/dev/null | head -1)
     if [ -z "$VM_KDEB" ]; then
       echo "downloading $VM_KPKG into $dir (apt-get download, once)" >&2
@@ -83,6 +86,7 @@ vm_fetch_kernel() {
     rm -rf "$kroot.tmp"
     dpkg -x "$VM_KDEB" "$kroot.tmp" && mv "$kroot.tmp" "$kroot" || { echo "dpkg -x $VM_KDEB failed"; exit 1; }
   fi
+  [ -n "${_vm_lock:-}" ] && { exec {_vm_lock}>&-; _vm_lock=; }
   VM_KVER=$(ls "$kroot/lib/modules" | head -1)
   VM_KDIR="$kroot/lib/modules/$VM_KVER/kernel"
   VM_VMLINUZ="$kroot/boot/vmlinuz-$VM_KVER"
@@ -218,7 +222,7 @@ vm_boot() {
   # -cpu max: TCG's widest CPU (AVX2 and FMA since QEMU 7.2), so a robot
   # binary built for the robot's CPU runs unchanged.
   t0=$(date +%s)
-  timeout "$limit" qemu-system-x86_64 -accel tcg -cpu max -smp 2 -m 512 -nographic -no-reboot -nic none \
+  timeout "$limit" qemu-system-x86_64 -accel tcg -cpu max -smp "${VM_SMP:-2}" -m 512 -nographic -no-reboot -nic none \
     -kernel "$VM_VMLINUZ" -initrd "$initrd" ${VM_QEMU_ARGS:-} \
     -append "console=ttyS0 quiet panic=-1 $append" < /dev/null > "$log.raw" 2>&1 &
   pid=$!

@@ -179,7 +179,8 @@ bool loadRecording(const std::string& path, const LoadOptions& opt, Recording& o
   // a burst that a stall stretched stays one tick. A firmware frame starts
   // the next tick when its (bus, ID, mode-frame-or-not) was already sent in
   // this one, or it is a mode frame after a command of this one. The
-  // robot's frames after tick k's burst are read at tick k + 1.
+  // robot's frames after tick k's burst are read at tick k + 1; those after
+  // the last burst were read by no tick of the capture and are left out.
   std::vector<int64_t> wire_tick;
   if (mode == "plain-bus") {
     wire_tick.assign(raws.size(), 0);
@@ -205,6 +206,8 @@ bool loadRecording(const std::string& path, const LoadOptions& opt, Recording& o
       command_sent = command_sent || !mode_frame;
       wire_tick[i] = k;
     }
+    for (int64_t& t : wire_tick)
+      if (t > k) t = -1;
   }
   const double P = double(out.period_ns);
   int64_t prev_tick = 0;
@@ -235,6 +238,7 @@ bool loadRecording(const std::string& path, const LoadOptions& opt, Recording& o
       tick = int64_t(std::floor(double(ts - base) / P));
     } else {
       tick = wire_tick[i];  // plain-bus: bursts counted (above)
+      if (tick < 0) continue;  // after the last burst
     }
     if (tick < 0) tick = 0;
     if (tick > 100000000) {

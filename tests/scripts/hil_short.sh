@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The short form of make hil in make test: one QEMU VM (tests/vm/hil.sh
+# --short) runs the SocketCAN unit tests the host skips and a replay on vcan
+# (omnileap-replay bus plays the stand golden into omnileap-replay robot),
+# and prints the time it took. Skipped (77, one line: the reason) when the VM
+# cannot be prepared: qemu, busybox or cpio missing, the RT kernel neither in
+# build/downloads/ nor downloadable, or the static binaries not linked (a
+# sanitizer build). OMNILEAP_HIL_SHORT=0 skips it on purpose.
+set -u
+unset MAKEFLAGS MFLAGS MAKELEVEL
+cd "$(dirname "$0")/../.." || exit 2
+if [ "${OMNILEAP_HIL_SHORT:-1}" = 0 ]; then echo "skipped: OMNILEAP_HIL_SHORT=0"; exit 77; fi
+bash tests/vm/hil.sh --short --bin build/hil/bin
