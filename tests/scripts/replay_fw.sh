@@ -86,6 +86,24 @@ awk '{ s = substr($1, 2, 10) + 0; u = substr($1, 13, 6) + 0; t = s * 1000000 + u
        printf "(%010d.%06d) %s %s\n", int(t / 1000000), t % 1000000, $2, $3 }' "$tmp/wire.log" > "$tmp/stall.log"
 run "$tmp/stall.log" --map can0=0,can1=1,can2=2,can3=3,can4=4 --program 0:0.15 --dwell 0 --startup-hold 5
 check "... with a 2.5 ms stall in the capture (skipped slots): replays exactly" eval 'rc 0 && has "MATCH: 3700 ticks"'
+# candump on five interfaces behind the traffic: each select round writes
+# one frame per ready socket, so the buses interleave out of time order
+# (here: round robin over the interfaces within every 60 lines); the stamps
+# still give the order.
+python3 - "$tmp/wire.log" "$tmp/rr.log" <<'PY'
+import sys
+lines = open(sys.argv[1]).read().split("\n")[:-1]
+out = []
+for c in range(0, len(lines), 60):
+    q = {}
+    for l in lines[c:c + 60]: q.setdefault(l.split()[1], []).append(l)
+    while any(q.values()):
+        for i in sorted(q):
+            if q[i]: out.append(q[i].pop(0))
+open(sys.argv[2], "w").write("\n".join(out) + "\n")
+PY
+run "$tmp/rr.log" --map can0=0,can1=1,can2=2,can3=3,can4=4 --program 0:0.15 --dwell 0 --startup-hold 5
+check "... written out of time order across the buses (candump on five sockets): replays exactly" eval 'rc 0 && has "MATCH: 3700 ticks"'
 
 python3 "$tmp/mutate.py" "$tmp/g.log" "$tmp/lsb.log" 2600 1 T lsb 40 > /dev/null
 run "$tmp/lsb.log"

@@ -3,14 +3,15 @@
 # output. Sourced (from the repository root) by tests/vm/fw_on_vcan.sh and
 # tests/vm/hil.sh (make hil), so both run and judge the same case.
 #
-#   fw_vcan_init TICKS TICK_US [CAPTURE [RT_OPTIONS]]
+#   fw_vcan_init TICKS TICK_US [CAPTURE [RT_OPTIONS [EMU_PREFIX]]]
 #     prints /init lines: /bin/omnileap-robot-emu --can vcan0,...,vcan4
 #     --lockstep, then /bin/omnileap-fw on them (--startup-hold 5 --program
 #     0:0.1 --ticks TICKS --tick-us TICK_US --no-overrun-safe RT_OPTIONS
 #     --log-can /tmp/fw.log; RT_OPTIONS default --no-rt), its "VMRESULT fw"
 #     and "VMLOG" frame counts; with CAPTURE, can-utils' candump -L records
 #     vcan0..4 into CAPTURE during the run (a capture on the wire: both
-#     sides, no T/R flags).
+#     sides, no T/R flags); EMU_PREFIX (e.g. "chrt -f 90") goes before the
+#     emulator's command.
 #   fw_vcan_check TEXT TICKS TICK_US
 #     the checks on that console TEXT; returns 1 after one "FAIL: ..." line,
 #     else prints the frame counts and returns 0.
@@ -22,9 +23,9 @@
 # slowness cannot starve the firmware of replies.
 
 fw_vcan_init() {
-  local ticks=$1 tick_us=$2 capture=${3:-} rt=${4:---no-rt}
+  local ticks=$1 tick_us=$2 capture=${3:-} rt=${4:---no-rt} emu_prefix=${5:-}
   cat <<INIT
-/bin/omnileap-robot-emu --can vcan0,vcan1,vcan2,vcan3,vcan4 --lockstep > /tmp/emu.out 2>&1 &
+$emu_prefix /bin/omnileap-robot-emu --can vcan0,vcan1,vcan2,vcan3,vcan4 --lockstep > /tmp/emu.out 2>&1 &
 emu=\$!
 n=0; while ! grep -q '^ready' /tmp/emu.out && [ \$n -lt 300 ]; do sleep 0.1; n=\$((n + 1)); done
 INIT

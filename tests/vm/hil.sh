@@ -37,7 +37,8 @@
 #   (linked from the check objects, so a log recorded in the VM replays
 #   exactly) and omnileap-robot-emu (not with --short); default build/hil/bin,
 #   where make hil links them (tests/vm/rules.mk).
-# Work files: build/hil/vm (build/hil/vm-short), console log vm.log there.
+# Work files: build/hil/vm (build/hil/vm-short): the console log vm.log and,
+# copied out of the VM, the live run's fw.log and cand.log.
 # Exit 0 = every case passed, 1 = a case failed, 2 = usage, 77 = the VM
 # cannot be prepared (qemu, busybox, can-utils or the kernel missing; the
 # reason on the last line).
@@ -48,7 +49,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --short) short=1; shift ;;
     --bin) bin=${2:-}; [ -n "$bin" ] || { echo "hil.sh: --bin needs a directory" >&2; exit 2; }; shift 2 ;;
-    --help|-h) sed -n 2,43p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --help|-h) sed -n 2,44p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "hil.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -64,7 +65,7 @@ if [ $short -eq 1 ]; then
   vm_need_tools cpio xz
 else
   cases=(socketcan fw_vcan replay_fw replay_fw_tol candump_fw candump_fw_tol replay_bus bus_robot replay_robot canplayer_robot)
-  vm_need_tools cpio xz candump canplayer ldd
+  vm_need_tools cpio xz candump canplayer chrt ldd
 fi
 need_bins="omnileap-fw omnileap-replay can_bus_test"
 [ $short -eq 1 ] || need_bins+=" omnileap-robot-emu"
@@ -85,7 +86,7 @@ g_ticks=$(awk '/^# command:/{for (i = 1; i <= NF; i++) if ($i == "--ticks") prin
 g_fw_frames=$(grep -c ' T$' "$r/data/stand.log")
 [[ "$g_ticks" =~ ^[0-9]+$ ]] && grep -qx '# program: none' "$r/data/stand.log" ||
   { echo "$golden: expected a header with --ticks N and no program"; exit 1; }
-[ $short -eq 1 ] || vm_add_dynamic "$r" candump canplayer || exit 1
+[ $short -eq 1 ] || vm_add_dynamic "$r" candump canplayer chrt || exit 1
 
 # ---- the cases: c_<name>_desc, c_<name>_init (its /init lines), c_<name>_check TEXT
 # (its console lines; prints the summary, returns 1 on failure)
@@ -120,12 +121,17 @@ c_socketcan_check() {
 }
 
 c_fw_vcan_desc="omnileap-fw vs omnileap-robot-emu --lockstep on vcan0..4: start-up, stand, one jump ($ticks ticks at $tick_us us), candump -L capturing"
-# The firmware at SCHED_FIFO on the one vCPU (--cpu 0, not --no-rt): nothing
-# runs inside its tick, so a frame reaches it before its can_rx or after its
-# can_tx, never in between, and the order on the wire (the candump -L
-# capture) is the order the firmware read in.
+# Priorities on the one vCPU: the robot side (omnileap-robot-emu,
+# omnileap-replay robot) at SCHED_FIFO 90, the firmware at SCHED_FIFO 80
+# (--cpu 0, not --no-rt), can-utils at normal priority. The robot side then
+# answers a command set before the firmware's next tick starts, however slow
+# TCG makes it (as a motor board answers within ~100 us), and nothing runs
+# inside the firmware's tick, so a frame reaches it before its can_rx or
+# after its can_tx: the order on the wire (the candump -L capture) is the
+# order the firmware read in.
 fw_rt="--cpu 0"
-c_fw_vcan_init() { fw_vcan_init "$ticks" "$tick_us" /tmp/cand.log "$fw_rt"; }
+robot_prio="chrt -f 90"
+c_fw_vcan_init() { fw_vcan_init "$ticks" "$tick_us" /tmp/cand.log "$fw_rt" "$robot_prio"; }
 c_fw_vcan_check() {
   local s
   s=$(fw_vcan_check "$1" "$ticks" "$tick_us") || { echo "${s#FAIL: }"; return 1; }
@@ -190,7 +196,7 @@ c_replay_robot_init() { robot_lines replay_robot "$g_ticks"; }
 c_replay_robot_check() { robot_check replay_robot "$1" "$g_ticks"; }
 robot_lines() { # NAME FW_TICKS
   cat <<INIT
-/bin/omnileap-replay robot /data/stand.log --can $vcans > /tmp/rr.out 2>&1 & rr=\$!
+$robot_prio /bin/omnileap-replay robot /data/stand.log --can $vcans > /tmp/rr.out 2>&1 & rr=\$!
 n=0; while ! grep -q '^ready' /tmp/rr.out && [ \$n -lt 300 ]; do sleep 0.1; n=\$((n + 1)); done
 /bin/omnileap-fw --can $vcans --startup-hold 5 --ticks $2 --tick-us $tick_us --no-overrun-safe $fw_rt > /tmp/rfw.out 2>&1; echo "VMRESULT $1-fw \$?"
 sleep 1; kill \$rr 2>/dev/null; wait \$rr; echo "VMRESULT $1 \$?"
@@ -266,18 +272,32 @@ c_canplayer_robot_check() {
     echo "echo 'HILCASE end $c'"
   done
   echo 'echo "HILCASE done"'
+  # The live run's two logs out through the console (gzip + base64), into $w/.
+  [ $short -eq 1 ] || for f in fw.log cand.log; do
+    echo "[ -f /tmp/$f ] && { echo 'HILFILE begin $f'; gzip -c /tmp/$f | base64; echo 'HILFILE end $f'; }"
+  done
   echo 'poweroff -f'
 } > "$r/init"
 chmod +x "$r/init"
 vm_pack "$r" "$w/initrd.gz" || exit 1
 
 # ---- boot; the host judges each case as its end line arrives
-passed=0 failed=0 cur= sect= t_case=0 k=0 up=0
+passed=0 failed=0 cur= sect= t_case=0 k=0 up=0 file= got_files=
 declare -A ended=()
 since() { echo "$(( $(date +%s) - $1 )) s"; }
 on_line() {
   local line=$1 desc verdict
+  if [ -n "$file" ]; then
+    if [ "$line" = "HILFILE end $file" ]; then
+      base64 -d "$w/$file.b64" | gzip -dc > "$w/$file" && rm -f "$w/$file.b64" && got_files+=" $w/$file"
+      file=
+    else
+      echo "$line" >> "$w/$file.b64"
+    fi
+    return 0
+  fi
   case "$line" in
+    "HILFILE begin "*) file=${line#HILFILE begin }; : > "$w/$file.b64" ;;
     "HILCASE up") up=1; echo "hil: VM up after $(since "$t_boot")" ;;
     "HILCASE begin "*)
       cur=${line#HILCASE begin }; sect=; t_case=$(date +%s); k=$((k + 1))
@@ -312,6 +332,7 @@ for c in "${cases[@]}"; do
   failed=$((failed + 1))
   echo "hil: $c: FAILED: did not finish (QEMU exit $vrc$( [ $vrc -eq 124 ] && echo ", the VM's ${limit} s limit")); log: $w/vm.log"
 done
+[ -n "$got_files" ] && echo "hil: the live run's logs (the firmware's --log-can, the candump -L capture):$got_files"
 t_end=$(date +%s)
 echo "hil: $((t_end - t_start)) s ($((t_boot - t_start)) s preparing, $((t_end - t_boot)) s in the VM)"
 echo "$passed passed, $failed failed"

@@ -1,5 +1,6 @@
 #include "recording.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -178,16 +179,26 @@ bool loadRecording(const std::string& path, const LoadOptions& opt, Recording& o
   // slot the firmware skipped (a late tick under load) leaves no burst, and
   // a burst that a stall stretched stays one tick. A firmware frame starts
   // the next tick when its (bus, ID, mode-frame-or-not) was already sent in
-  // this one, or it is a mode frame after a command of this one. The
+  // this one, or it is a mode frame after a command on its bus in this
+  // one. The
   // robot's frames after tick k's burst are read at tick k + 1; those after
   // the last burst were read by no tick of the capture and are left out.
+  // "After" in time: candump on several interfaces writes each socket's
+  // frames in the order it gets round to them (one per ready socket per
+  // select), so a capture that fell behind interleaves the buses; the
+  // receive stamps give the order (stable: one bus keeps its own).
   std::vector<int64_t> wire_tick;
   if (mode == "plain-bus") {
     wire_tick.assign(raws.size(), 0);
+    std::vector<size_t> order(raws.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return raws[a].rec.frame.timestamp_ns < raws[b].rec.frame.timestamp_ns;
+    });
     int64_t k = -1;
-    bool command_sent = false;
+    bool command_sent[kBuses] = {};  // this tick, per bus (a bus's mode frames precede its commands)
     std::set<std::tuple<int, uint32_t, bool>> sent;
-    for (size_t i = 0; i < raws.size(); ++i) {
+    for (size_t i : order) {
       auto it = map.find(raws[i].rec.ifname);
       if (it == map.end()) continue;  // refused below with the line
       const can::CanFrame& frame = raws[i].rec.frame;
@@ -197,13 +208,13 @@ bool loadRecording(const std::string& path, const LoadOptions& opt, Recording& o
       }
       const bool mode_frame = actuator::specialKind(frame) != actuator::SpecialCommand::kNone;
       const auto key = std::make_tuple(it->second, frame.id, mode_frame);
-      if (k < 0 || sent.count(key) || (mode_frame && command_sent)) {
+      if (k < 0 || sent.count(key) || (mode_frame && command_sent[it->second])) {
         ++k;
         sent.clear();
-        command_sent = false;
+        for (bool& c : command_sent) c = false;
       }
       sent.insert(key);
-      command_sent = command_sent || !mode_frame;
+      command_sent[it->second] = command_sent[it->second] || !mode_frame;
       wire_tick[i] = k;
     }
     for (int64_t& t : wire_tick)
