@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Runs the can_bus and slcan unit tests on real SocketCAN (vcan) inside a
-# small QEMU VM, for hosts whose kernel has no CAN (the recipe and the boot
-# block are in tests/vm/vm_lib.sh). Not
-# part of "make test" (it takes ~1 min under TCG); run it by hand from the
-# repository root:
+# Runs the whole can_bus and slcan unit test binaries on real SocketCAN
+# (vcan) inside a small QEMU VM, for hosts whose kernel has no CAN (the
+# recipe and the boot block are in tests/vm/vm_lib.sh). make test and make
+# hil run the SocketCAN tests the host skips in their VM (tests/vm/hil.sh,
+# case socketcan); this script, by hand, also runs the rest of both
+# binaries there (~1 min under TCG). From the repository root:
 #
 #   bash tests/unit/can_bus/run_in_vm.sh [--help]
 #
@@ -12,7 +13,7 @@
 # build/vm-can/). Exit 0 = both test binaries passed in the VM, 77 = a tool
 # is missing (reason on the last line), anything else = failure.
 set -u
-if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then sed -n 2,13p "$0"; exit 0; fi
+if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then sed -n 2,14p "$0"; exit 0; fi
 [ $# -eq 0 ] || { echo "run_in_vm.sh: unknown argument $1 (try --help)" >&2; exit 2; }
 cd "$(dirname "$0")/../../.." || exit 2
 . tests/vm/vm_lib.sh   # the VM boot block shared with tests/vm/fw_on_vcan.sh
