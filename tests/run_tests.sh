@@ -86,12 +86,13 @@ PY
 }
 
 run_script() { # run_script <script> <name> <result prefix>
-  local t=$1 name=$2 res=$3
+  local t=$1 name=$2 res=$3 t0=$SECONDS
   bash "$t" >"$log_dir/$name.log" 2>&1
-  local rc=$?
+  local rc=$? secs=$((SECONDS - t0))
   {
     printf '%-40s ' "$name"
-    if [ $rc -eq 0 ]; then echo "passed"; echo "1 0 0" >"$res.cnt"
+    # The time of the slow ones (a VM boot, a soak), so a budget can be read off.
+    if [ $rc -eq 0 ]; then echo "passed$( [ $secs -ge 20 ] && echo " ($secs s)")"; echo "1 0 0" >"$res.cnt"
     elif [ $rc -eq 77 ]; then echo "skipped: $(tail -n 1 "$log_dir/$name.log")"; echo "0 0 1" >"$res.cnt"
     else echo "FAILED (exit $rc), see $log_dir/$name.log"; tail -n 5 "$log_dir/$name.log" | sed 's/^/    /'
       echo "0 1 0" >"$res.cnt"; echo "$name" >"$res.fail"; fi
