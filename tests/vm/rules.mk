@@ -7,7 +7,8 @@
 # replay from the same objects, so a log recorded in the VM replays
 # bit-identically there. The can_bus group's no_heap_test is left out: its
 # counting malloc cannot link against a static libc, and it runs on the
-# host. The robot emulator (make hil only) is the release build: its model
+# host (gtest's linker warning about getaddrinfo in a static binary, which
+# the tests never call, is filtered). The robot emulator (make hil only) is the release build: its model
 # step at -O1 under TCG (~5 ms) is a quarter of the firmware's 20 ms wall
 # tick; its output is recorded, never compared with another build's.
 HIL_BIN := $(B)/hil/bin
@@ -20,7 +21,8 @@ HIL_CAN_TEST_OBJS := $(filter-out %/no_heap_test.o,$(call objs_of,tests/unit/can
 $(HIL_BIN)/can_bus_test: $(HIL_CAN_TEST_OBJS) $(call program_libs,tests/unit/can_bus,check) $(TEST_STAMP)
 	@mkdir -p $(@D)
 	@$(if $(Q),echo "  LD   $@")
-	$(Q)$(CXX) $(MODE_FLAGS_check) -o $@ $(filter %.o,$^) -Wl,--start-group $(filter %.a,$^) -Wl,--end-group -static -s -lgtest_main -lgtest $(LDLIBS_COMMON)
+	$(Q)$(CXX) $(MODE_FLAGS_check) -o $@ $(filter %.o,$^) -Wl,--start-group $(filter %.a,$^) -Wl,--end-group -static -s -lgtest_main -lgtest $(LDLIBS_COMMON) 2> $@.ld; \
+	  rc=$$?; grep -v -e "getaddrinfo' in statically linked" -e 'StreamingListener::SocketWriter::MakeConnection' $@.ld >&2; rm -f $@.ld; exit $$rc
 
 # The short form in make test (tests/scripts/hil_short.sh). Not in the
 # sanitizer build: ASan cannot link static.
