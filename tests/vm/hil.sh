@@ -17,7 +17,9 @@
 #   replay_fw          omnileap-replay fw of that run's own --log-can log: exact
 #   replay_fw_tol      the same log, --tolerance
 #   candump_fw         the candump -L capture (no header, no T/R flags) replayed
-#                      into the firmware with --map vcan0=0,...: exact
+#                      into the firmware with --map vcan0=0,...: exact, or up to a
+#                      tick right after one on which the firmware's own log shows
+#                      replies read late (reported; the wire cannot show that)
 #   candump_fw_tol     the same capture, --tolerance
 #   replay_bus         omnileap-replay bus: the live log's firmware side onto
 #                      vcan0..4 at its recorded timing (80 s) while candump -L
@@ -50,7 +52,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --short) short=1; shift ;;
     --bin) bin=${2:-}; [ -n "$bin" ] || { echo "hil.sh: --bin needs a directory" >&2; exit 2; }; shift 2 ;;
-    --help|-h) sed -n 2,45p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --help|-h) sed -n 2,47p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "hil.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -151,15 +153,35 @@ c_replay_fw_tol_check() { replay_check replay_fw_tol "$1" "within tolerance .*: 
 c_candump_fw_desc="omnileap-replay fw of the candump -L capture (--map vcan0=0,..., no T/R flags), exact"
 cmap="--map vcan0=0,vcan1=1,vcan2=2,vcan3=3,vcan4=4 --program 0:0.1 --startup-hold 5"
 c_candump_fw_init() { replay_fw_lines candump_fw "/tmp/cand.log $cmap"; }
-c_candump_fw_check() { replay_check candump_fw "$1" "MATCH: $ticks ticks"; }
+c_candump_fw_check() { wire_check candump_fw "$1" "MATCH: $ticks ticks"; }
 c_candump_fw_tol_desc="omnileap-replay fw of the candump -L capture, --tolerance"
 c_candump_fw_tol_init() { replay_fw_lines candump_fw_tol "/tmp/cand.log $cmap --tolerance"; }
-c_candump_fw_tol_check() { replay_check candump_fw_tol "$1" "within tolerance .*: $ticks ticks"; }
+c_candump_fw_tol_check() { wire_check candump_fw_tol "$1" "within tolerance .*: $ticks ticks"; }
+# The capture replays exactly, or up to a tick T that follows, within two
+# ticks, one on which the firmware read fewer than a whole set of replies
+# (its own log: a reply that TCG delivered after the firmware's can_rx). On
+# the wire such a reply comes before the next burst, as if read on time:
+# the capture cannot show it, and from there the comparison stops.
+wire_check() { # NAME TEXT REGEX
+  local v t g
+  v=$(replay_check "$@") && { echo "$v"; return 0; }
+  t=$(sed -n 's/^omnileap-replay fw: DIFFERENT at tick \([0-9]*\),.*/\1/p' <<<"$2")
+  [ -n "$t" ] || { echo "$v"; return 1; }
+  for g in $(sed -n 's/^VMLOG late //p' <<<"$2"); do
+    if [ "$g" -le "$t" ] && [ "$g" -ge $((t - 2)) ]; then
+      echo "matched through tick $((t - 1)); differs at tick $t after the firmware read replies late at tick $g (its log; $(wc -w <<<"$(sed -n 's/^VMLOG late //p' <<<"$2")") such ticks, TCG), which the wire cannot show"
+      return 0
+    fi
+  done
+  echo "$v (no late reply in the firmware's log near tick $t)"
+  return 1
+}
 replay_fw_lines() { # NAME ARGS
   cat <<INIT
 t0=\$(date +%s)
 /bin/omnileap-replay fw $2 > /tmp/$1.out 2>&1; echo "VMRESULT $1 \$? wall \$(( \$(date +%s) - t0 )) s"
 grep -E '^omnileap-replay' /tmp/$1.out | tail -n 4
+echo "VMLOG late \$(awk '/^# tick /{if (t != "" && r < 15) printf "%s ", t; t = \$3; r = 0; next} / R\$/{r++}' /tmp/fw.log)"
 INIT
 }
 replay_check() { # NAME TEXT REGEX: exit 0 and the result line
