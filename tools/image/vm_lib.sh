@@ -30,11 +30,16 @@
 #   vm_add_vcan N...                  prints /init lines creating and raising vcanN
 #   vm_pack ROOT OUT                  reproducible newc cpio + gzip of ROOT into OUT (below)
 #   vm_boot INITRD LOG [TIMEOUT_S] [APPEND]
-#                                     boots it (TCG, 2 vCPUs, 512 MB, serial console to LOG,
+#                                     boots it (TCG, VM_SMP vCPUs (default 2), 512 MB, serial console to LOG,
 #                                     CRs and escapes stripped; APPEND: more kernel parameters,
 #                                     VM_VMLINUZ the kernel; VM_QEMU_ARGS more QEMU options (devices);
 #                                     VM_WATCH=REGEX prints matching console
-#                                     lines as they arrive); the exit status of qemu/timeout
+#                                     lines as they arrive; VM_ON_LINE=FUNC is called with
+#                                     each console line as it arrives); the exit status of
+#                                     qemu/timeout
+#   vm_add_dynamic ROOT PROGRAM...    copies PROGRAMs (dynamically linked host programs, e.g.
+#                                     can-utils' candump) into ROOT/bin with the shared
+#                                     libraries and the loader ldd names, at their host paths
 #
 # Reproducible archives (vm_pack): every file's mtime is set to
 # SOURCE_DATE_EPOCH (default: the commit time of HEAD, else 0), owners are
@@ -49,7 +54,7 @@ vm_need_tools() {
   local t
   for t in qemu-system-x86_64 busybox gzip apt-get dpkg "$@"; do
     command -v "$t" >/dev/null || {
-      echo "skipped: $t not installed (bash tools/install-deps.sh --vm: qemu-system-x86 --no-install-recommends, busybox-static, cpio)"
+      echo "skipped: $t not installed (bash tools/install-deps.sh --vm: qemu-system-x86 --no-install-recommends, busybox-static, cpio, can-utils, xz-utils)"
       exit 77
     }
   done
@@ -65,6 +70,9 @@ vm_fetch_kernel() {
   else
     VM_KPKG=$(apt-cache depends linux-image-rt-amd64 2>/dev/null | awk '/Depends: linux-image/{print $2; exit}')
     [ -n "$VM_KPKG" ] || { echo "skipped: apt-cache knows no linux-image-rt-amd64 (apt-get update?)"; exit 77; }
+    # One fetch at a time (make test runs several VM tests together): the
+    # others wait for the lock, then find the .deb and the unpacked tree.
+    exec {_vm_lock}>"$dir/.fetch.lock" && flock "$_vm_lock"
     VM_KDEB=$(ls "$dir/$VM_KPKG"_*.deb 2>/dev/null | head -1)
     if [ -z "$VM_KDEB" ]; then
       echo "downloading $VM_KPKG into $dir (apt-get download, once)" >&2
@@ -78,6 +86,7 @@ vm_fetch_kernel() {
     rm -rf "$kroot.tmp"
     dpkg -x "$VM_KDEB" "$kroot.tmp" && mv "$kroot.tmp" "$kroot" || { echo "dpkg -x $VM_KDEB failed"; exit 1; }
   fi
+  [ -n "${_vm_lock:-}" ] && { exec {_vm_lock}>&-; _vm_lock=; }
   VM_KVER=$(ls "$kroot/lib/modules" | head -1)
   VM_KDIR="$kroot/lib/modules/$VM_KVER/kernel"
   VM_VMLINUZ="$kroot/boot/vmlinuz-$VM_KVER"
@@ -137,6 +146,19 @@ vm_initrd_root() {
   done
 }
 
+vm_add_dynamic() {
+  local r=$1 p f
+  shift
+  for p in "$@"; do
+    f=$(command -v "$p") || { echo "$p is not installed"; return 1; }
+    cp "$f" "$r/bin/" || return 1
+    # ldd lines: "libc.so.6 => /lib/.../libc.so.6 (0x...)" and "/lib64/ld-linux-x86-64.so.2 (0x...)".
+    for f in $(ldd "$f" | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}'); do
+      mkdir -p "$r$(dirname "$f")" && cp -L "$f" "$r$f" || { echo "cannot copy $f (a library of $p)"; return 1; }
+    done
+  done
+}
+
 vm_init_preamble() {
   cat <<'INIT'
 #!/bin/busybox sh
@@ -177,32 +199,48 @@ vm_pack() {
   [ "${PIPESTATUS[0]}" -eq 0 ] && [ -s "$out" ] || { echo "packing $r into $out failed"; return 1; }
 }
 
+# Console text without CRs and terminal escapes.
+_vm_clean() { tr -d '\r' | sed -e 's/\x1b\[[0-9;?]*[A-Za-z]//g' -e 's/\x1bc//g'; }
+
+# The complete console lines of RAW after the first $_vm_seen, to VM_WATCH
+# (printed with the seconds since T0) and VM_ON_LINE.
+_vm_feed() {
+  local raw=$1 t0=$2 n line
+  n=$(wc -l < "$raw")
+  [ "$n" -gt "$_vm_seen" ] || return 0
+  while IFS= read -r line; do
+    [ -n "${VM_WATCH:-}" ] && grep -qE -- "$VM_WATCH" <<<"$line" && echo "[+$(( $(date +%s) - t0 )) s] $line"
+    [ -n "${VM_ON_LINE:-}" ] && "$VM_ON_LINE" "$line"
+  done < <(sed -n "$((_vm_seen + 1)),${n}p" "$raw" | _vm_clean)
+  _vm_seen=$n
+}
+
 vm_boot() {
-  local initrd=$1 log=$2 limit=${3:-900} append=${4:-} rc pid t0 seen=0 n
+  local initrd=$1 log=$2 limit=${3:-900} append=${4:-} rc pid t0
+  _vm_seen=0
   # -accel tcg: a KVM guest hangs at "Booting from ROM" on these hosts.
   # -cpu max: TCG's widest CPU (AVX2 and FMA since QEMU 7.2), so a robot
   # binary built for the robot's CPU runs unchanged.
   t0=$(date +%s)
-  timeout "$limit" qemu-system-x86_64 -accel tcg -cpu max -smp 2 -m 512 -nographic -no-reboot -nic none \
+  timeout "$limit" qemu-system-x86_64 -accel tcg -cpu max -smp "${VM_SMP:-2}" -m 512 -nographic -no-reboot -nic none \
     -kernel "$VM_VMLINUZ" -initrd "$initrd" ${VM_QEMU_ARGS:-} \
     -append "console=ttyS0 quiet panic=-1 $append" < /dev/null > "$log.raw" 2>&1 &
   pid=$!
   # VM_WATCH=REGEX: console lines matching it are printed as they arrive,
   # with the host's seconds since the start (progress of a long boot).
-  if [ -n "${VM_WATCH:-}" ]; then
+  # VM_ON_LINE=FUNC: every console line is passed to FUNC as it arrives
+  # (in this shell, so FUNC may keep counters), the last ones after QEMU ended.
+  if [ -n "${VM_WATCH:-}${VM_ON_LINE:-}" ]; then
     while kill -0 "$pid" 2>/dev/null; do
       sleep 1
-      n=$(wc -l < "$log.raw")
-      [ "$n" -gt "$seen" ] || continue
-      sed -n "$((seen + 1)),${n}p" "$log.raw" | tr -d '\r' | sed -e 's/\x1b\[[0-9;?]*[A-Za-z]//g' -e 's/\x1bc//g' |
-        grep -E -- "$VM_WATCH" | sed "s/^/[+$(( $(date +%s) - t0 )) s] /"
-      seen=$n
+      _vm_feed "$log.raw" "$t0"
     done
   fi
   wait "$pid"
   rc=$?
+  [ -n "${VM_WATCH:-}${VM_ON_LINE:-}" ] && _vm_feed "$log.raw" "$t0"
   # CRs and the terminal escapes of the console (the first line after boot
   # starts with them) stripped, so result lines can be matched at ^.
-  tr -d '\r' < "$log.raw" | sed -e 's/\x1b\[[0-9;?]*[A-Za-z]//g' -e 's/\x1bc//g' > "$log" && rm -f "$log.raw"
+  _vm_clean < "$log.raw" > "$log" && rm -f "$log.raw"
   return $rc
 }
