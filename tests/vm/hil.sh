@@ -4,7 +4,7 @@
 # when it starts and one when it ends (passed/FAILED, with its figures); the
 # last two lines are the time it took and "N passed, N failed".
 #
-#   bash tests/vm/hil.sh [--short] [--bin DIR] [--help]
+#   bash tests/vm/hil.sh [--short] [--bin DIR] [--image DIR --image-emu FILE] [--help]
 #
 # The cases (in this order, one VM):
 #   socketcan          the SocketCAN unit tests the host skips (SocketCan.* of
@@ -40,6 +40,10 @@
 #   (linked from the check objects, so a log recorded in the VM replays
 #   exactly) and omnileap-robot-emu (not with --short); default build/hil/bin,
 #   where make hil links them (tests/vm/rules.mk).
+# --image DIR --image-emu FILE (make hil): after the HIL VM, the robot image
+#   of DIR (make image) boots in a VM of its own with FILE, the static
+#   omnileap-robot-emu, in a test-only overlay: case image_boot, the check of
+#   make image-boot (tools/image/boot_image.sh; output build/hil/image-boot/).
 # Work files: build/hil/vm (build/hil/vm-short): the console log vm.log and,
 # copied out of the VM, the live run's fw.log and cand.log.
 # Exit 0 = every case passed, 1 = a case failed, 2 = usage, 77 = the VM
@@ -48,14 +52,19 @@
 set -u
 short=0
 bin=build/hil/bin
+image= image_emu=
 while [ $# -gt 0 ]; do
   case "$1" in
     --short) short=1; shift ;;
     --bin) bin=${2:-}; [ -n "$bin" ] || { echo "hil.sh: --bin needs a directory" >&2; exit 2; }; shift 2 ;;
-    --help|-h) sed -n 2,47p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --image) image=${2:-}; [ -n "$image" ] || { echo "hil.sh: --image needs a directory" >&2; exit 2; }; shift 2 ;;
+    --image-emu) image_emu=${2:-}; [ -n "$image_emu" ] || { echo "hil.sh: --image-emu needs a file" >&2; exit 2; }; shift 2 ;;
+    --help|-h) sed -n 2,51p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "hil.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
   esac
 done
+[ -z "$image" ] || [ -n "$image_emu" ] || { echo "hil.sh: --image needs --image-emu FILE (the static omnileap-robot-emu)" >&2; exit 2; }
+[ -z "$image" ] || [ $short -eq 0 ] || { echo "hil.sh: --image is not part of --short" >&2; exit 2; }
 cd "$(dirname "$0")/../.." || exit 2
 . tools/image/vm_lib.sh
 . tests/vm/fw_vcan_case.sh
@@ -319,6 +328,7 @@ vm_pack "$r" "$w/initrd.gz" || exit 1
 
 # ---- boot; the host judges each case as its end line arrives
 passed=0 failed=0 cur= sect= t_case=0 k=0 up=0 file= got_files=
+n_all=${#cases[@]}; [ -z "$image" ] || n_all=$((n_all + 1))
 declare -A ended=()
 since() { echo "$(( $(date +%s) - $1 )) s"; }
 on_line() {
@@ -338,13 +348,13 @@ on_line() {
     "HILCASE begin "*)
       cur=${line#HILCASE begin }; sect=; t_case=$(date +%s); k=$((k + 1))
       desc=c_${cur}_desc
-      echo "hil: [$k/${#cases[@]}] $cur: ${!desc} ..." ;;
+      echo "hil: [$k/$n_all] $cur: ${!desc} ..." ;;
     "HILCASE end "*)
       [ -n "$cur" ] || return 0
       if verdict=$("c_${cur}_check" "$sect"); then
-        passed=$((passed + 1)); echo "hil: [$k/${#cases[@]}] $cur: passed ($(since "$t_case")): $verdict"
+        passed=$((passed + 1)); echo "hil: [$k/$n_all] $cur: passed ($(since "$t_case")): $verdict"
       else
-        failed=$((failed + 1)); echo "hil: [$k/${#cases[@]}] $cur: FAILED ($(since "$t_case")): $verdict"
+        failed=$((failed + 1)); echo "hil: [$k/$n_all] $cur: FAILED ($(since "$t_case")): $verdict"
         grep -v '^\s*$' <<<"$sect" | tail -n 8 | sed 's/^/    /'
       fi
       ended[$cur]=1; cur= ;;
@@ -368,6 +378,20 @@ for c in "${cases[@]}"; do
   failed=$((failed + 1))
   echo "hil: $c: FAILED: did not finish (QEMU exit $vrc$( [ $vrc -eq 124 ] && echo ", the VM's ${limit} s limit")); log: $w/vm.log"
 done
+# The robot image (make image) in a VM of its own, after the HIL VM: its
+# /init, the real-time set-up and the firmware through start-up, stand and
+# one jump against the emulator on vcan (tools/image/boot_image.sh, the
+# make image-boot check; ~3 min under TCG).
+if [ -n "$image" ]; then
+  k=$((k + 1)); t_case=$(date +%s)
+  iw=build/hil/image-boot; mkdir -p "$iw"
+  echo "hil: [$k/$n_all] image_boot: the robot image booted in its own VM (make image-boot), start-up, stand, one jump ..."
+  if bash tools/image/boot_image.sh --image "$image" --emu "$image_emu" --work "$iw" > "$iw/boot.txt" 2>&1; then
+    passed=$((passed + 1)); echo "hil: [$k/$n_all] image_boot: passed ($(since "$t_case")): $(grep -m1 'boot time:' "$iw/boot.txt" | sed 's/^image-boot: //')"
+  else
+    failed=$((failed + 1)); echo "hil: [$k/$n_all] image_boot: FAILED ($(since "$t_case")): $(tail -n 1 "$iw/boot.txt"); output: $iw/boot.txt"
+  fi
+fi
 [ -n "$got_files" ] && echo "hil: the live run's logs (the firmware's --log-can, the candump -L capture):$got_files"
 t_end=$(date +%s)
 echo "hil: $((t_end - t_start)) s ($((t_boot - t_start)) s preparing, $((t_end - t_boot)) s in the VM)"

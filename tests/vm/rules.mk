@@ -32,6 +32,6 @@ endif
 
 hil: $(HIL_STATIC)
 	@bash tools/install-deps.sh --vm
-	@bash tests/vm/hil.sh --bin $(HIL_BIN) || { rc=$$?; [ $$rc -ne 77 ] || echo "make hil: the VM cannot be prepared (the reason above)"; exit 1; }
+	@bash tests/vm/hil.sh --bin $(HIL_BIN) $(HIL_IMAGE_ARGS) || { rc=$$?; [ $$rc -ne 77 ] || echo "make hil: the VM cannot be prepared (the reason above)"; exit 1; }
 
 .PHONY: hil

@@ -24,3 +24,8 @@ image-boot: image $(IMAGE_TEST_EMU)
 	@bash tools/image/boot_image.sh --image $(IMAGE_DIR) --emu $(IMAGE_TEST_EMU) --work $(IMAGE_TEST_DIR)
 
 .PHONY: image image-boot
+
+# make hil boots the image too, after its own VM (case image_boot of
+# tests/vm/hil.sh): the check of make image-boot, counted with the others.
+hil: image $(IMAGE_TEST_EMU)
+HIL_IMAGE_ARGS = --image $(IMAGE_DIR) --image-emu $(IMAGE_TEST_EMU)
