@@ -34,11 +34,24 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
   r.min_friction_margin = std::numeric_limits<double>::infinity();
 
   FlightPhases phases(p.liftoff_ticks);
-  Vec3 v_est_air = Vec3::Zero(), v_true_air = Vec3::Zero();
+  Vec3 v_est_air = Vec3::Zero(), v_true_air = Vec3::Zero(), v_sample_air = Vec3::Zero();
+  // The truth's velocity at the last few tick starts, to find the one at the
+  // time stamp of the sensor sample the estimate was built from.
+  constexpr int kHistory = kMaxDelayTicks + 2;
+  double hist_t[kHistory];
+  Vec3 hist_v[kHistory];
+  for (int i = 0; i < kHistory; ++i) {
+    hist_t[i] = -1.0;
+    hist_v[i].setZero();
+  }
+  int hist_head = 0;
   const auto& lim = config::kRobot.limits.tau_max;
   const int jumps_landed0 = loop.controller().status().jumps_landed;
   while (true) {
     const Vec12 q_begin = loop.sim().truth().q, qd_begin = loop.sim().truth().qd;
+    hist_head = (hist_head + 1) % kHistory;
+    hist_t[hist_head] = loop.sim().time();
+    hist_v[hist_head] = loop.sim().truth().orientation.toRotationMatrix() * loop.sim().truth().v_body;
     loop.step();
     const double t = loop.time();
     const RobotSimulator& sim = loop.sim();
@@ -74,10 +87,15 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
     if (phases.airRunStarted()) {
       v_est_air = rec.v_est;
       v_true_air = rec.v_true;
+      v_sample_air = rec.v_true;
+      const double t_sample = loop.controller().estimate().time;
+      for (int i = 0; i < kHistory; ++i)
+        if (std::abs(hist_t[i] - t_sample) < 0.5e-3) v_sample_air = hist_v[i];
     }
     if (stage == FlightPhases::Stage::kGround && phases.liftedOff()) {
       r.liftoff_v_est = v_est_air;
       r.liftoff_v_true = v_true_air;
+      r.liftoff_v_true_at_sample = v_sample_air;
     }
     r.lifted_off = phases.liftedOff();
     r.t_liftoff = phases.tLiftoff();

@@ -41,8 +41,14 @@ struct JumpResult {
   double pushoff_s = 0.0;          // push start -> lift-off
   double flight_s = 0.0;           // lift-off -> touchdown
   // Body origin velocity (world) at the lift-off tick: the controller's
-  // estimate (what the push was closed on) and the model's truth.
-  Vec3 liftoff_v_est = Vec3::Zero(), liftoff_v_true = Vec3::Zero();
+  // estimate (what the push was closed on) and the model's truth at the end
+  // of that tick. The estimate is built from a sensor sample stamped earlier
+  // (the tick's start, and earlier again by the sensor latency), so
+  // liftoff_v_true_at_sample is the truth at that sample's time stamp: the
+  // estimator's own error is |v_est - v_true_at_sample|, and
+  // |v_true_at_sample - v_true| is what the body's acceleration changes the
+  // velocity by over the latency.
+  Vec3 liftoff_v_est = Vec3::Zero(), liftoff_v_true = Vec3::Zero(), liftoff_v_true_at_sample = Vec3::Zero();
   double apex_m = 0.0;             // highest body origin above its start height during the flight
   double apex_abs_m = 0.0;         // highest body origin above the ground
   double peak_abs_tau[kNumJoints] = {};  // applied joint torque, N m

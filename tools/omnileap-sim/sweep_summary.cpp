@@ -21,6 +21,15 @@ template <class R>
 double liftoffError(const R&, long) {
   return NAN;
 }
+// The estimator's own share: against the truth at the sample's time stamp.
+template <class R>
+auto liftoffSampleError(const R& r, int) -> decltype(magnitude(r.liftoff_v_est - r.liftoff_v_true_at_sample)) {
+  return magnitude(r.liftoff_v_est - r.liftoff_v_true_at_sample);
+}
+template <class R>
+double liftoffSampleError(const R&, long) {
+  return NAN;
+}
 
 }  // namespace
 
@@ -32,7 +41,7 @@ double percentile(const std::vector<double>& sorted, double p) {
 }
 
 void printSweepSummary(const std::vector<NamedResult>& plan, bool randomized, unsigned long long seed) {
-  std::vector<double> all, ok_err, lift;
+  std::vector<double> all, ok_err, lift, lift_sample;
   int ok = 0, safe = 0, diverged = 0, timed_out = 0, body = 0, over_limit = 0;
   double cmd_ratio = 0.0, applied_ratio = 0.0;
   std::vector<unsigned long long> failed;
@@ -56,11 +65,14 @@ void printSweepSummary(const std::vector<NamedResult>& plan, bool randomized, un
     if (r.lifted_off) {
       const double le = liftoffError(r, 0);
       if (std::isfinite(le)) lift.push_back(le);
+      const double ls = liftoffSampleError(r, 0);
+      if (std::isfinite(ls)) lift_sample.push_back(ls);
     }
   }
   std::sort(all.begin(), all.end());
   std::sort(ok_err.begin(), ok_err.end());
   std::sort(lift.begin(), lift.end());
+  std::sort(lift_sample.begin(), lift_sample.end());
   const size_t n = plan.size();
   std::printf("sweep: %d of %zu succeeded (%.1f%%); safe state %d, diverged %d, timed out %d, body contact %d\n", ok, n,
               100.0 * ok / double(n), safe, diverged, timed_out, body);
@@ -74,6 +86,9 @@ void printSweepSummary(const std::vector<NamedResult>& plan, bool randomized, un
   if (!lift.empty())
     std::printf("sweep: lift-off velocity error |v_est - v_true| over %zu jumps: median %.4f m/s, p99 %.4f m/s, max %.4f m/s\n",
                 lift.size(), percentile(lift, 0.5), percentile(lift, 0.99), lift.back());
+  if (!lift_sample.empty())
+    std::printf("sweep: the same against the truth at the sensor sample's time stamp: median %.4f m/s, p99 %.4f m/s, max %.4f m/s\n",
+                percentile(lift_sample, 0.5), percentile(lift_sample, 0.99), lift_sample.back());
   if (!failed.empty()) {
     std::printf("sweep: failed %s:", randomized ? "draws" : "jumps");
     for (size_t i = 0; i < failed.size() && i < 40; ++i) std::printf(" %llu", failed[i]);
