@@ -58,6 +58,7 @@ void JumpController::reset(const SensorData& s, double x, double y) {
   has_pending_ = false;
   stance_latched_ = false;
   tick_count_ = 0;
+  accel_over_run_ = 0;
   enter(Phase::kStand, s.time);
 }
 
@@ -248,15 +249,35 @@ void JumpController::pushControl(const SensorData& s, ActuatorCommand& out, doub
 bool JumpController::estimateStage(const SensorData& s) {
   ++tick_count_;
   if (status_.phase == Phase::kSafe) return false;
-  const SafeReason bad = checkSensors(s);
+  SafeReason bad = checkSensors(s);
+  const SensorData* used = &s;
+  SensorData clipped;
+  if (bad == SafeReason::kAccelOutOfRange) {
+    // A reading beyond the accelerometer's range is its saturation: a fault
+    // only when it stays there (config::kImuLimits.accel_over_samples); a
+    // touchdown impact on stiff ground is a sample or two. The estimator
+    // gets the clipped reading, and the rest of the sample is checked.
+    const double a_max = config::kImuLimits.max_accel;
+    ++accel_over_run_;
+    status_.accel_clipped_samples++;
+    if (accel_over_run_ > status_.accel_over_max_run) status_.accel_over_max_run = accel_over_run_;
+    if (accel_over_run_ < config::kImuLimits.accel_over_samples) {
+      clipped = s;
+      clipped.imu.accel = clipped.imu.accel.cwiseMax(-a_max).cwiseMin(a_max);
+      used = &clipped;
+      bad = checkSensors(clipped);
+    }
+  } else {
+    accel_over_run_ = 0;
+  }
   if (bad != SafeReason::kNone) {
     status_.phase = Phase::kSafe;
     status_.safe_reason = bad;
     return false;
   }
-  estimator_.update(s, status_.scheduled_contact);
+  estimator_.update(*used, status_.scheduled_contact);
   if (status_.phase == Phase::kPush || status_.phase == Phase::kFlight)
-    odometry_.update(estimator_.state(), s, status_.phase == Phase::kPush, odometryParams());
+    odometry_.update(estimator_.state(), *used, status_.phase == Phase::kPush, odometryParams());
   return true;
 }
 
@@ -324,7 +345,8 @@ void JumpController::controlStage(const SensorData& s, ActuatorCommand& out) {
     goSafe(SafeReason::kBadOutput, out);
     return;
   }
-  status_.torque_limited += limitCommandedTorque(out, s.joints.q, s.joints.qd, config::kJump.torque_margin);
+  status_.torque_limited += limitCommandedTorque(out, s.joints.q, s.joints.qd, config::kJump.torque_margin,
+                                                config::kJump.torque_latency_s);
 }
 
 PushOdometryParams JumpController::odometryParams() const {

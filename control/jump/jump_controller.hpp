@@ -49,6 +49,11 @@ struct ControllerStatus {
   wbc::WbcStatus wbc_status = wbc::WbcStatus::kOk;
   int qp_failures = 0;             // ticks whose QP fell back
   int torque_limited = 0;          // joint-ticks whose command was cut to the torque limit
+  // Accelerometer samples beyond kImuLimits.max_accel (clipped to it for the
+  // estimator) and the longest run of them; SAFE when a run reaches
+  // kImuLimits.accel_over_samples.
+  int accel_clipped_samples = 0;
+  int accel_over_max_run = 0;
   // Landing point of the current / last jump (world, odometry frame of the
   // push) and the touchdown point predicted in flight.
   Vec3 landing_goal = Vec3::Zero();
@@ -120,6 +125,7 @@ class JumpController {
   bool stance_latched_ = false;
   ActuatorCommand last_stance_cmd_{};
   long tick_count_ = 0;
+  int accel_over_run_ = 0;  // consecutive samples beyond the accelerometer's range
 };
 
 }  // namespace omnileap::jump

@@ -1,5 +1,6 @@
 #include "firmware/safety/safety_supervisor.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace omnileap::fw {
@@ -60,11 +61,21 @@ uint32_t SafetySupervisor::faultsAndWhere(const IoHealth& h, bool controller_saf
     const ImuSample& s = h.imu;
     const double n = s.orientation.norm();
     const bool finite = std::isfinite(n) && s.gyro.allFinite() && s.accel.allFinite();
-    if (!finite || std::fabs(n - 1.0) > p_.imu.max_quat_norm_error ||
-        s.gyro.cwiseAbs().maxCoeff() > p_.imu.max_gyro || s.accel.cwiseAbs().maxCoeff() > p_.imu.max_accel)
+    // The accelerometer beyond max_accel is its saturation: a fault once it
+    // has stayed there for accel_over_samples consecutive samples (a
+    // touchdown impact is a sample or two; kImuLimits).
+    if (!finite || std::fabs(n - 1.0) > p_.imu.max_quat_norm_error || s.gyro.cwiseAbs().maxCoeff() > p_.imu.max_gyro ||
+        accelOverRun(h) >= std::max(1, p_.imu.accel_over_samples))
       f |= kFaultImuImplausible;
   }
   return f;
+}
+
+int SafetySupervisor::accelOverRun(const IoHealth& h) const {
+  if (h.last_imu_tick < 0) return 0;
+  if (h.last_imu_tick == accel_sample_tick_) return accel_over_run_;  // this sample is counted already
+  const bool over = !(h.imu.accel.cwiseAbs().maxCoeff() <= p_.imu.max_accel);
+  return over ? accel_over_run_ + 1 : 0;
 }
 
 uint32_t SafetySupervisor::faults(const IoHealth& h, bool controller_safe) const {
@@ -94,6 +105,10 @@ uint32_t SafetySupervisor::update(const IoHealth& h, bool controller_safe, const
         break;
       }
     }
+  }
+  if (h.last_imu_tick >= 0 && h.last_imu_tick != accel_sample_tick_) {
+    accel_over_run_ = accelOverRun(h);
+    accel_sample_tick_ = h.last_imu_tick;
   }
   const bool was_safe = safe_;
   latch(f, h.tick, joint);

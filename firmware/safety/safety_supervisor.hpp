@@ -12,7 +12,10 @@
 //   motor timeout  tick - last_reply_tick(j) > motor_reply_timeout_ticks
 //                  (ages count from arm() for a motor that never replied)
 //   IMU stale      tick - last_imu_tick > imu_timeout_ticks
-//   IMU implausible  sample non-finite, | |q| - 1 | > max, |gyro|, |accel| > max
+//   IMU implausible  sample non-finite, | |q| - 1 | > max, |gyro| > max, or
+//                  |accel| > max on imu.accel_over_samples consecutive
+//                  samples (the accelerometer's saturation; one impact
+//                  sample is not a fault)
 //   bus-off        health.bus_off[b] on a bus in use
 //   adapter lost   health.bus_lost[b] on a bus in use (device vanished / hung up)
 //   controller SAFE  the flag passed in (or forceSafe: an operator stop)
@@ -62,7 +65,8 @@ class SafetySupervisor {
   void arm(int64_t tick);
   bool armed() const { return armed_; }
 
-  // Faults present now (does not latch).
+  // Faults present now (does not latch; the accelerometer's run counts the
+  // current sample once, as update() will).
   uint32_t faults(const IoHealth& h, bool controller_safe) const;
   // Evaluates the faults and latches SAFE; returns the faults of this tick.
   // cmd may be null (no controller command this tick).
@@ -92,6 +96,8 @@ class SafetySupervisor {
  private:
   void latch(uint32_t bits, int64_t tick, int joint);
   uint32_t faultsAndWhere(const IoHealth& h, bool controller_safe, int& joint, int& bus) const;
+  // Consecutive IMU samples with |accel| > max, the current one included.
+  int accelOverRun(const IoHealth& h) const;
 
   config::SafetyParams p_;
   CommandBounds bounds_;  // safetyBounds(p_, the joint limits), computed once
@@ -103,6 +109,8 @@ class SafetySupervisor {
   int64_t safe_tick_ = -1;
   int fault_joint_ = -1;
   int fault_bus_ = -1;
+  int64_t accel_sample_tick_ = -1;  // last IMU sample counted in accel_over_run_
+  int accel_over_run_ = 0;
   LimitReport limit_;
   ActuatorCommand out_;
 };

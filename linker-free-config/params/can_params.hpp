@@ -39,14 +39,28 @@ struct ImuLimitParams {
   double max_gyro;             // rad/s, any axis
   double max_accel;            // m/s^2, any axis
   double max_quat_norm_error;  // | |q| - 1 |
+  // An accelerometer reading beyond max_accel is a fault only when this many
+  // consecutive samples are beyond it (1 = at once). The others (non-finite,
+  // quaternion, gyro) are faults at once.
+  int accel_over_samples;
 };
 // Inside the wire's full scale (kImuCan: 34.9 rad/s, 156.9 m/s^2), so a
-// decoded sample can reach them: a reading near saturation is a fault.
+// decoded sample can reach them. 150 m/s^2 is the accelerometer's own
+// saturation, not an implausible body motion: the Mini Cheetah's VectorNav
+// VN-100 measures +-16 g (156.9 m/s^2, the VN-100 datasheet's accelerometer
+// range; the wire's full scale above is the same). A foot striking stiff
+// ground decelerates the trunk past that for a sample or two (the built-in
+// model: ground stiffness 3-5e5 N/m, one or two 1 ms samples over 150 m/s^2
+// at touchdown), and a clipped sample costs the velocity estimate at most
+// (a - 150 m/s^2) x 1 ms. A stuck or saturated accelerometer stays there:
+// 10 consecutive samples (10 ms, longer than a touchdown impact, shorter
+// than the 25 ms motor CAN timeout) make it a fault.
 constexpr ImuLimitParams makeImuLimits() {
   ImuLimitParams p{};
   p.max_gyro = 30.0;
   p.max_accel = 150.0;
   p.max_quat_norm_error = 0.1;
+  p.accel_over_samples = 10;
   return p;
 }
 inline constexpr ImuLimitParams kImuLimits = makeImuLimits();

@@ -17,6 +17,14 @@ struct EstimatorParams {
   // 0.2 s time constant, the steady-state gain of a scalar Kalman filter
   // with accel-driven process noise against ~1 cm/s of odometry noise) lets
   // the accelerometer carry the push and the odometry only remove its drift.
+  // The odometry's error in the push is a bias, not white noise: it grows
+  // with the shank rate (rolling of a foot whose radius differs from the
+  // assumed one, ground compliance), largest at lift-off and of the same
+  // sign in every jump, so the gain is set below that white-noise figure:
+  // 0.001 (a 1 s time constant). Randomised sweeps, both seeds (README):
+  // lift-off error against the truth at the sample's time stamp, median /
+  // p99, 0.020 / 0.061-0.067 m/s at 0.005, 0.013 / 0.032 at 0.002,
+  // 0.011 / 0.021 at 0.001, 0.010 / 0.015 at 0 (no drift correction left).
   double push_velocity_gain;
   double position_gain;     // per tick blend of leg-odometry position (0..1)
   double touchdown_force;   // N, estimated vertical foot force that marks a foot as down
@@ -26,7 +34,7 @@ struct EstimatorParams {
 constexpr EstimatorParams makeEstimator() {
   EstimatorParams p{};
   p.velocity_gain = 0.2;
-  p.push_velocity_gain = 0.005;
+  p.push_velocity_gain = 0.001;
   p.position_gain = 0.05;
   p.touchdown_force = 20.0;
   p.nominal_dt = 0.001;

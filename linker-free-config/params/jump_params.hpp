@@ -33,6 +33,14 @@ struct JumpParams {
   // within this fraction of the joint torque limit (the motor board
   // re-evaluates the PD between ticks, so the margin absorbs that drift).
   double torque_margin;
+  // The motor board evaluates that law on the joint state it has when the
+  // command arrives, later than the sample the command was computed from:
+  // the tick itself (1 ms) plus the sensor and command latency (up to 2 ms
+  // in the randomised plants, hil/sim/README.md). The limit holds at the
+  // measured state and at the state predicted this long ahead along the
+  // measured joint rate (q + qd t); the PD is linear in q, so it holds at
+  // every state in between.
+  double torque_latency_s;
   // Calibration (fitted on the built-in model, see control/jump/README.md):
   // the horizontal take-off state of a jump in direction u is scaled by
   // 1 / (1 + k |u_y|), because the sliding far feet of a sideways push make
@@ -66,6 +74,7 @@ constexpr JumpParams makeJump() {
   p.odometry_friction_ratio = 0.4;  // mu 0.5 of Table I, with margin
   p.odometry_velocity_gain = 0.2;   // the estimator's
   p.torque_margin = 0.95;
+  p.torque_latency_s = 0.003;
   p.lateral_slip_compensation = 0.45;  // fitted at 0.15 m left and front-left
   p.push_momentum_gain = 1.0;
   return p;

@@ -65,10 +65,27 @@ TEST(ImuLimits, OneSourceInsideTheWireRange) {
   EXPECT_EQ(config::kSafety.imu.max_quat_norm_error, kLim.max_quat_norm_error);
 }
 
+// The supervisor fed `n` consecutive samples (ticks 10, 11, ...): its faults
+// at the last one.
+uint32_t faultsAfter(const ImuSample& s, int n) {
+  fw::SafetySupervisor sup;
+  sup.arm(0);
+  uint32_t f = 0;
+  for (int k = 0; k < n; ++k) {
+    fw::IoHealth h = healthyWith(s);
+    h.tick += k;
+    for (int64_t& t : h.last_reply_tick) t = h.tick;
+    h.last_imu_tick = h.tick;
+    f = sup.update(h, false);
+  }
+  return f;
+}
+
 // For each axis and sign: a sample one step over `limit` on the wire (after
-// encode and decode) trips the controller's guard with `reason` and the
-// supervisor; one step under trips neither.
-void checkLimitOnEveryAxis(Vec3 ImuSample::*field, double limit, double step, jump::SafeReason reason) {
+// encode and decode) trips the controller's guard with `reason` and, held
+// for `samples` consecutive samples, the supervisor (samples - 1 do not);
+// one step under trips neither.
+void checkLimitOnEveryAxis(Vec3 ImuSample::*field, double limit, double step, jump::SafeReason reason, int samples = 1) {
   fw::SafetySupervisor sup;
   sup.arm(0);
   for (int axis = 0; axis < 3; ++axis)
@@ -81,8 +98,11 @@ void checkLimitOnEveryAxis(Vec3 ImuSample::*field, double limit, double step, ju
       ASSERT_LT(std::abs((b.*field)[axis]), limit) << axis;
       EXPECT_EQ(jump::checkSensors(standingWith(a)), reason) << axis << " " << sign;
       EXPECT_EQ(jump::checkSensors(standingWith(b)), jump::SafeReason::kNone) << axis << " " << sign;
-      EXPECT_EQ(sup.faults(healthyWith(a), false), uint32_t(fw::kFaultImuImplausible)) << axis << " " << sign;
+      if (samples == 1) EXPECT_EQ(sup.faults(healthyWith(a), false), uint32_t(fw::kFaultImuImplausible)) << axis << " " << sign;
+      if (samples > 1) EXPECT_EQ(faultsAfter(a, samples - 1), uint32_t(fw::kFaultNone)) << axis << " " << sign;
+      EXPECT_EQ(faultsAfter(a, samples), uint32_t(fw::kFaultImuImplausible)) << axis << " " << sign;
       EXPECT_EQ(sup.faults(healthyWith(b), false), uint32_t(fw::kFaultNone)) << axis << " " << sign;
+      EXPECT_EQ(faultsAfter(b, samples + 5), uint32_t(fw::kFaultNone)) << axis << " " << sign;
     }
 }
 
@@ -91,7 +111,8 @@ TEST(ImuLimits, GyroJustAboveTripsGuardAndSupervisorJustBelowDoesNot) {
 }
 
 TEST(ImuLimits, AccelJustAboveTripsGuardAndSupervisorJustBelowDoesNot) {
-  checkLimitOnEveryAxis(&ImuSample::accel, kLim.max_accel, kAccelStep, jump::SafeReason::kAccelOutOfRange);
+  checkLimitOnEveryAxis(&ImuSample::accel, kLim.max_accel, kAccelStep, jump::SafeReason::kAccelOutOfRange,
+                        kLim.accel_over_samples);
 }
 
 }  // namespace

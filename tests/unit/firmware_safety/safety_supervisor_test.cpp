@@ -290,13 +290,45 @@ TEST(SafetySupervisorThresholds, ImuPlausibilityLimits) {
   EXPECT_EQ(sup.faults(h, false), uint32_t(fw::kFaultImuImplausible));
   h = healthyAt(10);
   h.imu.accel.z() = -config::kSafety.imu.max_accel * 1.01;
-  EXPECT_EQ(sup.faults(h, false), uint32_t(fw::kFaultImuImplausible));
+  // The accelerometer's saturation is a fault only once it persists.
+  EXPECT_EQ(sup.faults(h, false), config::kSafety.imu.accel_over_samples > 1 ? uint32_t(fw::kFaultNone)
+                                                                               : uint32_t(fw::kFaultImuImplausible));
   h = healthyAt(10);
   h.imu.orientation.coeffs() *= 1.0 + 2.0 * config::kSafety.imu.max_quat_norm_error;
   EXPECT_EQ(sup.faults(h, false), uint32_t(fw::kFaultImuImplausible));
   h = healthyAt(10);
   h.imu.gyro.y() = std::nan("");
   EXPECT_EQ(sup.faults(h, false), uint32_t(fw::kFaultImuImplausible));
+}
+
+// A touchdown impact: the accelerometer beyond its range for fewer than
+// accel_over_samples consecutive samples, then back, is not a fault, and a
+// sample in range starts the count again; a run of accel_over_samples is.
+// A sample re-read in the next tick (no new IMU frame) is not counted twice.
+TEST(SafetySupervisorThresholds, AccelerometerSaturationIsAFaultOnlyWhenItPersists) {
+  const int n = config::kSafety.imu.accel_over_samples;
+  ASSERT_GE(n, 2);
+  const double over = config::kSafety.imu.max_accel * 1.01;
+  fw::SafetySupervisor sup;
+  sup.arm(0);
+  int64_t tick = 10;
+  auto feed = [&](double az, bool new_sample) {
+    fw::IoHealth h = healthyAt(tick);
+    if (!new_sample) h.last_imu_tick = tick - 1;
+    h.imu.accel.z() = az;
+    ++tick;
+    return sup.update(h, false);
+  };
+  for (int k = 0; k < n - 1; ++k) EXPECT_EQ(feed(over, true), uint32_t(fw::kFaultNone)) << k;
+  EXPECT_EQ(feed(9.81, true), uint32_t(fw::kFaultNone));
+  for (int k = 0; k < n - 1; ++k) EXPECT_EQ(feed(over, true), uint32_t(fw::kFaultNone)) << k;
+  EXPECT_FALSE(sup.safe());
+  // The same (last) sample again: still n - 1 samples over.
+  EXPECT_EQ(feed(over, false), uint32_t(fw::kFaultNone));
+  EXPECT_FALSE(sup.safe());
+  EXPECT_EQ(feed(over, true), uint32_t(fw::kFaultImuImplausible));
+  EXPECT_TRUE(sup.safe());
+  EXPECT_EQ(sup.firstCause(), uint32_t(fw::kFaultImuImplausible));
 }
 
 TEST(CommandLimiter, NonFiniteJointsBecomeTheDampedJointAndTheRestIsUntouched) {

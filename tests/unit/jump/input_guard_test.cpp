@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "control/jump/input_guard.hpp"
+#include "control/jump/jump_controller.hpp"
 
 using namespace omnileap;
 
@@ -75,4 +76,37 @@ TEST(InputGuard, ClampKeepsTorquesInsideTheLimitsAndRejectsNaN) {
   }
   c.joint[7].qd_ref = NAN;
   EXPECT_FALSE(jump::clampCommand(c));
+}
+
+// The accelerometer beyond kImuLimits.max_accel is its saturation (a foot
+// striking stiff ground): the controller goes SAFE only when it stays there
+// for accel_over_samples consecutive samples; a shorter run, then a sample
+// in range, starts the count again. The clipped samples are counted.
+TEST(InputGuard, AccelerometerSaturationIsSafeOnlyWhenItPersists) {
+  const int n = config::kImuLimits.accel_over_samples;
+  ASSERT_GE(n, 2);
+  jump::JumpController c;
+  SensorData s = standingSensors();
+  c.reset(s);
+  ActuatorCommand out;
+  auto tick = [&](double ax) {
+    s.time += 0.001;
+    s.imu.accel.x() = ax;
+    c.tick(s, out);
+    return c.status().phase;
+  };
+  const double over = 1.01 * config::kImuLimits.max_accel;
+  for (int k = 0; k < n - 1; ++k) EXPECT_NE(tick(over), jump::Phase::kSafe) << k;
+  EXPECT_NE(tick(0.0), jump::Phase::kSafe);
+  for (int k = 0; k < n - 1; ++k) EXPECT_NE(tick(-over), jump::Phase::kSafe) << k;
+  EXPECT_EQ(c.status().accel_clipped_samples, 2 * (n - 1));
+  EXPECT_EQ(c.status().accel_over_max_run, n - 1);
+  EXPECT_EQ(tick(-over), jump::Phase::kSafe);
+  EXPECT_EQ(c.status().safe_reason, jump::SafeReason::kAccelOutOfRange);
+  // Any other bad input in a clipped sample is still caught at once.
+  c.reset(standingSensors());
+  s = standingSensors();
+  s.joints.qd[2] = 10 * config::kRobot.limits.qd_max[2];
+  EXPECT_EQ(tick(over), jump::Phase::kSafe);
+  EXPECT_EQ(c.status().safe_reason, jump::SafeReason::kJointSpeedOutOfRange);
 }

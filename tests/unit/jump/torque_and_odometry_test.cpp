@@ -104,3 +104,65 @@ TEST(PushOdometry, ASlidingOrUnloadedFootIsNotUsed) {
   EXPECT_EQ(odo.feetUsed(), 2);
   EXPECT_NEAR(odo.v().x(), 0.5 * (1 - 0.2), 1e-12);
 }
+
+// With a look-ahead T the limit also holds at q + qd T: a knee moving at
+// qd = 10 rad/s under kp 40 loses kp qd T = 40 * 10 * 0.003 = 1.2 N m of PD
+// torque over 3 ms, so the feed-forward that met the limit at the measured
+// state exactly is cut by 1.2 N m when qd raises the torque ahead
+// (negative qd, q falling away from q_ref), and left alone the other way.
+TEST(TorqueLimit, LookAheadKeepsTheLimitAtTheStateTheMotorWillHave) {
+  const double lim = config::kRobot.limits.tau_max[2];
+  const double T = 0.003;
+  for (double rate : {-10.0, 10.0}) {
+    ActuatorCommand c{};
+    Vec12 q = Vec12::Zero(), qd = Vec12::Zero();
+    JointCommand& k = c.joint[2];
+    k.kp = 40.0;
+    k.q_ref = 0.1;  // PD 4 N m at q = 0
+    qd[2] = rate;
+    k.qd_ref = rate;  // no damping term
+    k.tau_ff = lim - 4.0;  // exactly at the limit at the measured state
+    const int n = jump::limitCommandedTorque(c, q, qd, 1.0, T);
+    const double ahead = jump::commandedTorque(k, q[2] + qd[2] * T, qd[2]);
+    const double now = jump::commandedTorque(k, q[2], qd[2]);
+    EXPECT_LE(std::abs(now), lim + 1e-12) << rate;
+    EXPECT_LE(std::abs(ahead), lim + 1e-12) << rate;
+    if (rate < 0) {
+      EXPECT_EQ(n, 1);
+      EXPECT_NEAR(k.tau_ff, lim - 4.0 - 1.2, 1e-12);
+      EXPECT_NEAR(ahead, lim, 1e-12);
+    } else {
+      EXPECT_EQ(n, 0);
+      EXPECT_EQ(k.tau_ff, lim - 4.0);
+    }
+  }
+}
+
+// The PD alone beyond the limit ahead: its offsets are scaled so that the
+// PD torque sits on the limit at the worse of the two states; a drift beyond
+// twice the limit leaves nothing but the measured state (s = 0).
+TEST(TorqueLimit, LookAheadScalesThePdToTheWorseOfTheTwoStates) {
+  const double lim = config::kRobot.limits.tau_max[1];
+  const double T = 0.003;
+  ActuatorCommand c{};
+  Vec12 q = Vec12::Zero(), qd = Vec12::Zero();
+  JointCommand& h = c.joint[1];
+  h.kp = 100.0;
+  h.q_ref = 0.15;  // PD 15 N m now
+  qd[1] = -10.0;   // ahead: 15 + 100 * 10 * 0.003 = 18 N m > 17
+  h.qd_ref = -10.0;
+  EXPECT_EQ(jump::limitCommandedTorque(c, q, qd, 1.0, T), 1);
+  EXPECT_EQ(h.tau_ff, 0.0);
+  EXPECT_NEAR(jump::commandedTorque(h, q[1] + qd[1] * T, qd[1]), lim, 1e-12);
+  EXPECT_NEAR(h.q_ref, (lim - 3.0) / 100.0, 1e-12);
+  // kp qd T = 500 * 30 * 0.003 = 45 N m > 2 * 17: only s = 0 is left.
+  ActuatorCommand d{};
+  JointCommand& g = d.joint[1];
+  g.kp = 500.0;
+  g.q_ref = 0.01;
+  qd[1] = 30.0;
+  g.qd_ref = 30.0;
+  EXPECT_EQ(jump::limitCommandedTorque(d, q, qd, 1.0, T), 1);
+  EXPECT_EQ(g.q_ref, q[1]);
+  EXPECT_EQ(g.qd_ref, qd[1]);
+}
