@@ -129,6 +129,8 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
   r.flight_s = r.touched_down ? r.t_touchdown - r.t_liftoff : 0.0;
   r.apex_m = r.lifted_off ? r.apex_abs_m - z0 : 0.0;
   r.clamped = loop.controller().status().command_clamped;
+  r.accel_clipped_samples = loop.controller().status().accel_clipped_samples;
+  r.accel_over_max_run = loop.controller().status().accel_over_max_run;
   for (int j = 0; j < kNumJoints; ++j) {
     r.peak_abs_torque = std::max(r.peak_abs_torque, r.peak_abs_tau[j]);
     r.peak_commanded_torque = std::max(r.peak_commanded_torque, r.peak_abs_tau_cmd[j]);

@@ -67,6 +67,9 @@ struct JumpResult {
   double roll_landing_deg = 0.0, pitch_landing_deg = 0.0;   // at the end
   double max_abs_roll_deg = 0.0, max_abs_pitch_deg = 0.0;   // touchdown -> end
   double end_speed = 0.0, end_rate = 0.0;
+  // Accelerometer samples beyond kImuLimits.max_accel during the jump, and
+  // the longest run of consecutive ones (the controller's counts).
+  int accel_clipped_samples = 0, accel_over_max_run = 0;
   bool lifted_off = false, touched_down = false, went_safe = false, diverged = false, timed_out = false;
   bool success = false;
 };

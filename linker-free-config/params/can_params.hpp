@@ -49,9 +49,10 @@ struct ImuLimitParams {
 // saturation, not an implausible body motion: the Mini Cheetah's VectorNav
 // VN-100 measures +-16 g (156.9 m/s^2, the VN-100 datasheet's accelerometer
 // range; the wire's full scale above is the same). A foot striking stiff
-// ground decelerates the trunk past that for a sample or two (the built-in
-// model: ground stiffness 3-5e5 N/m, one or two 1 ms samples over 150 m/s^2
-// at touchdown), and a clipped sample costs the velocity estimate at most
+// ground decelerates the trunk past that for a sample or two (randomised
+// sweeps of the built-in model, 2 x 500 jumps, ground stiffness up to
+// 5e5 N/m: 10 jumps had samples over 150 m/s^2 at touchdown, in runs of 1-2
+// samples), and a clipped sample costs the velocity estimate at most
 // (a - 150 m/s^2) x 1 ms. A stuck or saturated accelerometer stays there:
 // 10 consecutive samples (10 ms, longer than a touchdown impact, shorter
 // than the 25 ms motor CAN timeout) make it a fault.
