@@ -98,8 +98,11 @@ void checkLimitOnEveryAxis(Vec3 ImuSample::*field, double limit, double step, ju
       ASSERT_LT(std::abs((b.*field)[axis]), limit) << axis;
       EXPECT_EQ(jump::checkSensors(standingWith(a)), reason) << axis << " " << sign;
       EXPECT_EQ(jump::checkSensors(standingWith(b)), jump::SafeReason::kNone) << axis << " " << sign;
-      if (samples == 1) EXPECT_EQ(sup.faults(healthyWith(a), false), uint32_t(fw::kFaultImuImplausible)) << axis << " " << sign;
-      if (samples > 1) EXPECT_EQ(faultsAfter(a, samples - 1), uint32_t(fw::kFaultNone)) << axis << " " << sign;
+      if (samples == 1) {
+        EXPECT_EQ(sup.faults(healthyWith(a), false), uint32_t(fw::kFaultImuImplausible)) << axis << " " << sign;
+      } else {
+        EXPECT_EQ(faultsAfter(a, samples - 1), uint32_t(fw::kFaultNone)) << axis << " " << sign;
+      }
       EXPECT_EQ(faultsAfter(a, samples), uint32_t(fw::kFaultImuImplausible)) << axis << " " << sign;
       EXPECT_EQ(sup.faults(healthyWith(b), false), uint32_t(fw::kFaultNone)) << axis << " " << sign;
       EXPECT_EQ(faultsAfter(b, samples + 5), uint32_t(fw::kFaultNone)) << axis << " " << sign;
