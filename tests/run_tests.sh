@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Runs every test of the build and prints one closing line "N passed, N failed".
+# Runs every test of the build and prints one closing line "N passed, N failed"
+# ("sanitizers (...): N test programs clean, N with reports or failures (...)"
+# for a --variant build).
 #  - gtest binaries in build/test/<config>/ : each test case counts once
 #    (skipped cases are reported separately and do not count as passed);
 #  - the second configuration's binaries, with their config in the name;
@@ -27,6 +29,7 @@ while [ $# -gt 0 ]; do
 done
 cd "$(dirname "$0")/.." || exit 2
 passed=0; failed=0; skipped=0
+items_clean=0; items_bad=0  # test binaries and scripts: all passed / any failure
 failures=()
 log_dir=build/test-logs$variant
 mkdir -p "$log_dir"
@@ -128,6 +131,7 @@ print_ready() {
       local p f s
       read -r p f s <"$res_dir/$next.cnt"
       passed=$((passed + p)); failed=$((failed + f)); skipped=$((skipped + s))
+      if [ "$f" -gt 0 ]; then items_bad=$((items_bad + 1)); elif [ "$p" -gt 0 ]; then items_clean=$((items_clean + 1)); fi
       [ -f "$res_dir/$next.fail" ] && mapfile -t -O "${#failures[@]}" failures <"$res_dir/$next.fail"
     else return; fi
     next=$((next + 1))
@@ -147,5 +151,13 @@ print_ready
 echo
 [ ${#failures[@]} -gt 0 ] && { echo "failures:"; printf '  %s\n' "${failures[@]}"; }
 [ "$skipped" -gt 0 ] && echo "skipped: $skipped (reasons above)"
-echo "$passed passed, $failed failed"
+if [ -n "$variant" ]; then
+  # A variant run (the sanitizer suite in .ci/run beside make test) closes
+  # with a line of its own form, so that a reader of the CI output that
+  # counts the line "N passed, N failed" counts make test's only.
+  echo "sanitizers ($config$variant): $items_clean test programs clean, $items_bad with reports or failures" \
+    "($passed test cases ok, $failed not, $skipped skipped)"
+else
+  echo "$passed passed, $failed failed"
+fi
 [ "$failed" -eq 0 ]
