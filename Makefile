@@ -115,11 +115,16 @@ ROBOT_WORKAROUND := $(if $(call target_has_avx512,$(ROBOT_MARCH)),$(AVX512_WORKA
 # the address of a function as a constant (fn == nullptr), so the stage
 # table's static_asserts (firmware/app/stage_table.hpp) fail to compile; a
 # null dereference still stops the test under ASan (SEGV report).
+# -Wmaybe-uninitialized is off in this build only: the instrumentation
+# changes what GCC inlines and it then flags Eigen's own aliasing temporary
+# (AssignEvaluator.h "tmp", in tests/unit/dynamics); GCC's manual warns that
+# sanitizers raise its false-positive rate and advises against -Werror with
+# them. The normal check build keeps the warning an error on the same code.
 SANITIZE ?=
 ifneq ($(filter-out 0,$(SANITIZE)),)
 SAN_KEY := +asan-ubsan
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize=vptr,null,nonnull-attribute,returns-nonnull-attribute \
-  -fno-sanitize-recover=undefined
+  -fno-sanitize-recover=undefined -Wno-maybe-uninitialized
 endif
 
 B := build
