@@ -7,6 +7,20 @@
 
 namespace omnileap::fw {
 
+namespace {
+// A leg that lies against its mechanical stop (a damped robot that sank onto
+// its trunk folds its knees onto the 2.8 rad stop) reads a little beyond the
+// range: the stop gives under the leg's load and the encoder's zero is
+// calibrated to a few hundredths of a radian. 0.05 rad (3 deg) accepts that
+// and still refuses a reading no joint can take.
+constexpr double kPostureMargin = 0.05;
+// A trunk on its side or back cannot stand up on its legs (the stand-up
+// would wave them in the air), and the controller goes SAFE at once beyond
+// its tilt limit: the same limit here, so that the start-up says why
+// instead of handing over into the safe state.
+constexpr double kMaxTilt = config::kJump.max_tilt;
+}  // namespace
+
 const char* toString(StartupState s) {
   switch (s) {
     case StartupState::kIdle: return "idle";
@@ -87,6 +101,20 @@ bool StartupSequence::checkReplies(const IoHealth& h) {
   return true;
 }
 
+// The IMU's trunk tilt: the body z axis against the world's vertical,
+// cos(tilt) = R(2,2) of the orientation.
+bool StartupSequence::checkUpright(const SensorData& s, int64_t tick) {
+  const Quat q = s.imu.orientation.normalized();
+  const double up_z = 1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y());
+  if (up_z >= std::cos(kMaxTilt)) return true;
+  constexpr double kDeg = 57.29577951308232;
+  char what[96];
+  std::snprintf(what, sizeof(what), "trunk tilted %.0f deg (limit %.0f): not upright, cannot stand up",
+                std::acos(std::fmax(-1.0, std::fmin(1.0, up_z))) * kDeg, kMaxTilt * kDeg);
+  fail(StartupFault::kNotUpright, -1, tick, what);
+  return false;
+}
+
 void StartupSequence::zeroCommand() {
   out_.send_command = true;
   for (JointCommand& c : out_.command.joint) c = JointCommand{};
@@ -156,10 +184,10 @@ const StartupOutput& StartupSequence::tick(const IoHealth& h, const SensorData& 
         q0_ = s.joints.q;
         for (int j = 0; j < kNumJoints; ++j) {
           const int k = j % kJointsPerLeg;
-          if (!(q0_[j] >= lim_.q_min[k] && q0_[j] <= lim_.q_max[k])) {
-            char what[80];
-            std::snprintf(what, sizeof(what), "initial angle %.3f rad outside [%.2f, %.2f]", q0_[j], lim_.q_min[k],
-                          lim_.q_max[k]);
+          if (!(q0_[j] >= lim_.q_min[k] - kPostureMargin && q0_[j] <= lim_.q_max[k] + kPostureMargin)) {
+            char what[96];
+            std::snprintf(what, sizeof(what), "initial angle %.3f rad outside [%.2f, %.2f] (+-%.2f)", q0_[j],
+                          lim_.q_min[k], lim_.q_max[k], kPostureMargin);
             fail(StartupFault::kPostureOutOfRange, j, t, what);
             break;
           }
@@ -170,6 +198,7 @@ const StartupOutput& StartupSequence::tick(const IoHealth& h, const SensorData& 
           std::snprintf(what, sizeof(what), "no IMU sample within %d ticks before the stand-up", p_.lost_timeout_ticks);
           fail(StartupFault::kNoImu, -1, t, what);
         }
+        if (state_ == StartupState::kHold) checkUpright(s, t);
         if (state_ == StartupState::kHold) {
           enter(StartupState::kStandUp, t);
           standUpCommand(t);  // the stand-up starts in this tick, at u = 0
@@ -190,7 +219,7 @@ const StartupOutput& StartupSequence::tick(const IoHealth& h, const SensorData& 
           std::snprintf(what, sizeof(what), "not settled: q %.3f (stand %.3f), qd %.3f rad/s", s.joints.q[worst],
                         q_stand_[worst], s.joints.qd[worst]);
           fail(StartupFault::kNotSettled, worst, t, what);
-        } else {
+        } else if (checkUpright(s, t)) {
           enter(StartupState::kDone, t);
         }
       }

@@ -9,16 +9,18 @@
 //                    reply within reply_timeout_ticks of its frame.
 //   kHold            zero torque (kp = kd = tau = 0) for hold_ticks while
 //                    the joint angles are read; the last reading is the
-//                    initial posture (must lie inside the joint limits),
-//                    and an IMU sample no older than lost_timeout_ticks
-//                    must have arrived.
+//                    initial posture (must lie inside the joint limits,
+//                    widened by 0.05 rad), an IMU sample no older
+//                    than lost_timeout_ticks must have arrived, and the
+//                    trunk must be upright (tilt within the
+//                    controller's max_tilt).
 //   kStandUp         joint PD (standup_kp, standup_kd) towards two minimum-
 //                    jerk interpolations over standup_ticks in all: the
 //                    initial posture -> the folded posture fold_joint
 //                    (fold_ticks), then the fold -> config::kStandJoint.
 //   kSettle          PD at the standing posture for settle_ticks, then
 //                    every joint must be within done_max_error of it and
-//                    slower than done_max_speed.
+//                    slower than done_max_speed, and the trunk upright.
 //   kDone            keeps sending the standing PD; hand over to the
 //                    controller (controller.reset(), supervisor.arm()).
 //   kFault           damped command; faultText() names the motor/joint.
@@ -50,6 +52,7 @@ enum class StartupFault : uint8_t {
   kPostureOutOfRange,   // an initial joint angle outside the configured limits
   kNotSettled,          // not at the standing posture / still moving after the settle time
   kNoImu,               // no fresh IMU sample at the end of the hold (the controller needs it)
+  kNotUpright,          // the trunk tilted beyond kJump.max_tilt (on its side or back): cannot stand up
 };
 
 struct StartupOutput {
@@ -82,6 +85,7 @@ class StartupSequence {
   void enter(StartupState s, int64_t tick);
   void fail(StartupFault f, int joint, int64_t tick, const char* what);  // joint -1: not a motor
   bool checkReplies(const IoHealth& h);
+  bool checkUpright(const SensorData& s, int64_t tick);  // false: failed with kNotUpright
   void zeroCommand();
   void pdCommand(const Vec12& q_ref, const Vec12& qd_ref);
   void standUpCommand(int64_t t);

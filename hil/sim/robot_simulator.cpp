@@ -264,6 +264,22 @@ void RobotSimulator::computeActuators(const ActuatorCommand& cmd, double h) {
       tau_applied_.segment<4>(b) = (al.kt_scale * tau).matrix();
     }
   }
+  if (cfg_.joint_stops) addJointStops();
+}
+
+void RobotSimulator::addJointStops() {
+  const config::JointLimits& lim = robot_.limits;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int k = j % kJointsPerLeg;
+    const double q = state_.q[j];
+    double into = 0.0;  // signed depth into the stop
+    if (q > lim.q_max[k]) into = q - lim.q_max[k];
+    else if (q < lim.q_min[k]) into = q - lim.q_min[k];
+    else continue;
+    double t = -cfg_.stop_stiffness * into - cfg_.stop_damping * state_.qd[j];
+    if (t * into > 0.0) t = 0.0;  // a stop pushes out, never holds the joint in
+    tau_applied_[j] += t;         // not through the motor: tau_measured_ stays the motor's
+  }
 }
 
 void RobotSimulator::addPointForce(const Vec3& p_b, const Vec3& f_world, const Mat3& R, int leg,

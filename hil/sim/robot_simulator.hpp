@@ -49,6 +49,19 @@ struct SimConfig {
   bool joint_friction = true;          // damping + dry friction of kRobot.actuator
   bool voltage_limit = true;           // battery torque-speed limit
   double dry_friction_velocity = config::kSim.dry_friction_velocity;
+  // Mechanical end stops at the plant's joint range (limits.q_min/q_max):
+  // a spring-damper that only pushes back out, like the ground contact.
+  // The real knee folds to 2.8 rad and no further; without the stop a
+  // damped model lying on its trunk folds its knees to 3.0-3.3 rad, a
+  // posture the real robot cannot take (and the start-up refuses). Inside
+  // the range it applies nothing. 500 N m/rad: the knees of a damped robot
+  // resting on its trunk lie 0.01-0.03 rad into the stop (fw-soak, seeds 1
+  // and 2); with 2 N m s/rad the knee (shank and reflected rotor, ~6e-3
+  // kg m^2) stays far inside the stability bound of the 0.5 ms
+  // semi-implicit step (omega dt ~0.14).
+  bool joint_stops = true;
+  double stop_stiffness = 500.0;       // N m / rad
+  double stop_damping = 2.0;           // N m s / rad
   // Per joint: true / nominal motor torque constant (actuator_model.hpp) and
   // a factor on the joint's damping and dry friction. 1 = the config's robot.
   Vec12 kt_scale = Vec12::Ones();
@@ -127,6 +140,7 @@ class RobotSimulator {
   void restartSensorLine();      // history = the current sample
   void physicsStep(const ActuatorCommand& cmd, double h);
   void computeActuators(const ActuatorCommand& cmd, double h);
+  void addJointStops();  // the end stops' torque into tau_applied_ (SimConfig::joint_stops)
   // Adds the generalized force of a world-frame force f at body point p_b
   // (moving with leg `leg`'s abad/hip by Jacobian J_leg, or leg < 0: trunk).
   void addPointForce(const Vec3& p_b, const Vec3& f_world, const Mat3& R, int leg, const Mat3& J_leg,

@@ -28,7 +28,8 @@ dropped, corrupt replies, IMU stopped / NaN / saturated, bus-off, a forged
 reply at q = +12.5 rad, a flood of 400 frames per tick. When the fault ends
 and the supervisor holds the safe state, the recovery command (the whole
 start-up sequence again) brings the robot back; a model that fell over is
-stood up first and counted.
+stood up first, and a start-up that refuses (a joint outside its range, the
+trunk not upright) is retried after the model was stood up; both counted.
 
   --seconds S    simulated time, 1..36000 s (default 3600: one hour)
   --seed N       random seed of the program and the faults, 0..2^32-1 (default 1)
@@ -105,10 +106,13 @@ int main(int argc, char** argv) {
     std::printf("jumps: %llu issued, %llu landed\n", (unsigned long long)f.jumps_issued,
                 (unsigned long long)f.jumps_landed);
     std::printf("faults: %llu injected; safe-state entries %llu (%llu with no fault); recoveries %llu; "
-                "model stood up again %llu; start-ups refused %llu\n",
+                "model stood up again %llu\n",
                 (unsigned long long)f.faults, (unsigned long long)f.safe_entries,
                 (unsigned long long)f.unprovoked_safe, (unsigned long long)f.recoveries,
-                (unsigned long long)f.model_resets, (unsigned long long)f.failed_startups);
+                (unsigned long long)f.model_resets);
+    std::printf("start-ups refused: %llu (%llu a joint outside its range, %llu trunk not upright, %llu other)\n",
+                (unsigned long long)f.failed_startups, (unsigned long long)f.refused_posture,
+                (unsigned long long)f.refused_tilt, (unsigned long long)f.refused_other);
     std::printf("  %-22s %8s %8s %9s %14s\n", "fault", "injected", "safe", "tolerated", "max reaction");
     for (int k = 0; k < soak::kFaultKinds; ++k) {
       const soak::KindFigures& kf = f.kind[k];

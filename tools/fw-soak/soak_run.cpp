@@ -106,8 +106,13 @@ void SoakRun::onTick() {
   const bool safe = app_->supervisor().safe();
   switch (stage_) {
     case Stage::kStarting:
-      if (app_->mode() == fw::AppMode::kFailed) {  // the start-up refused the posture: stand it up, again
+      if (app_->mode() == fw::AppMode::kFailed) {  // the start-up refused: stand the model up, again
         ++fig_.failed_startups;
+        switch (app_->startup().fault()) {
+          case fw::StartupFault::kPostureOutOfRange: ++fig_.refused_posture; break;
+          case fw::StartupFault::kNotUpright: ++fig_.refused_tilt; break;
+          default: ++fig_.refused_other; break;
+        }
         ++fig_.model_resets;
         sim_.resetStanding();
         app_->restart();

@@ -6,8 +6,8 @@
 // fault of the emulators' fault API is injected for a random time; when it
 // ends and the supervisor holds the safe state, the operator's command
 // (FirmwareApp::restart: the whole start-up sequence again) brings it back;
-// a start-up that refuses the posture (the model fell over) is retried after
-// the model was stood up, and counted.
+// a start-up that refuses (a joint outside its range, the trunk not upright)
+// is retried after the model was stood up, and counted by its reason.
 //
 // Checked on every frame and tick: each command frame on the wire decodes
 // inside the limits (CheckedBus). At the end: the counters of RobotIo, of the
@@ -70,7 +70,10 @@ struct SoakFigures {
   uint64_t model_resets = 0;      // the model had fallen over and was stood up again
   uint64_t busoff_discarded = 0;
   long long rss_warm = -1;        // resident bytes after the warm-up (every code path run once)  // frames the model read and dropped while its bus was bus-off
-  uint64_t failed_startups = 0;   // start-up sequences that refused the posture
+  uint64_t failed_startups = 0;   // start-up sequences that refused (any reason)
+  uint64_t refused_posture = 0;   // of those: an initial joint angle outside the range
+  uint64_t refused_tilt = 0;      // the trunk not upright (on its side or back)
+  uint64_t refused_other = 0;     // anything else (not settled, no reply, no IMU)
   uint64_t command_frames = 0, special_frames = 0, out_of_limit = 0, foreign_frames = 0;
   uint64_t frames_sent = 0, frames_at_model = 0;  // accepted by the links / read or queued at the model
   bool counters_ok = true;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 
@@ -121,6 +122,65 @@ TEST(StartupSequence, InitialPostureOutsideTheLimitsIsAFaultNamingTheJoint) {
   EXPECT_EQ(seq.fault(), fw::StartupFault::kPostureOutOfRange);
   EXPECT_EQ(seq.faultJoint(), 5);
   EXPECT_NE(std::strstr(seq.faultText(), "FL_knee"), nullptr) << seq.faultText();
+}
+
+// A leg against its mechanical stop reads a little beyond the range: up to
+// 0.05 rad is accepted, beyond it refused.
+TEST(StartupSequence, AKneeRestingOnItsStopIsAcceptedWithinTheMargin) {
+  for (const double over : {0.04, 0.06}) {
+    fw::StartupSequence seq;
+    seq.start();
+    fw::IoHealth h;
+    SensorData s;
+    s.joints.q = standVec();
+    s.joints.q[2] = config::kRobot.limits.q_max[2] + over;  // FR_knee
+    for (int64_t t = 0; t < 400 && !seq.failed() && seq.state() != StartupState::kStandUp; ++t) {
+      h.tick = t;
+      h.last_imu_tick = t;
+      for (int64_t& r : h.last_reply_tick) r = t;
+      seq.tick(h, s);
+    }
+    if (over < 0.05) {
+      EXPECT_EQ(seq.state(), StartupState::kStandUp) << over << " " << seq.faultText();
+    } else {
+      ASSERT_TRUE(seq.failed()) << over;
+      EXPECT_EQ(seq.fault(), fw::StartupFault::kPostureOutOfRange);
+      EXPECT_EQ(seq.faultJoint(), 2);
+    }
+  }
+}
+
+// A trunk on its side (IMU rolled 90 deg) or its back (180 deg) is refused
+// at the end of the hold with the tilt named; 45 deg is still upright
+// enough (the controller's limit is 57 deg).
+TEST(StartupSequence, ATrunkOnItsSideOrBackIsRefusedBeforeTheStandUp) {
+  for (const double roll_deg : {45.0, 90.0, 180.0}) {
+    fw::StartupSequence seq;
+    seq.start();
+    fw::IoHealth h;
+    SensorData s;
+    s.joints.q = standVec();
+    s.imu.orientation = Quat(Eigen::AngleAxisd(roll_deg * M_PI / 180.0, Vec3::UnitX()));
+    int64_t t = 0;
+    for (; t < 400 && !seq.failed() && seq.state() != StartupState::kStandUp; ++t) {
+      h.tick = t;
+      h.last_imu_tick = t;
+      for (int64_t& r : h.last_reply_tick) r = t;
+      seq.tick(h, s);
+    }
+    if (roll_deg < 57.0) {
+      EXPECT_EQ(seq.state(), StartupState::kStandUp) << roll_deg << " " << seq.faultText();
+      continue;
+    }
+    ASSERT_TRUE(seq.failed()) << roll_deg;
+    EXPECT_EQ(seq.fault(), fw::StartupFault::kNotUpright);
+    EXPECT_EQ(seq.faultJoint(), -1);
+    // At the end of the hold: t0 + 2 spacing + 1 + hold, before any stand-up command.
+    EXPECT_EQ(seq.stateSinceTick(), 2 * SP.enter_spacing_ticks + 1 + SP.hold_ticks);
+    char want[32];
+    std::snprintf(want, sizeof want, "tilted %.0f deg", roll_deg);
+    EXPECT_NE(std::strstr(seq.faultText(), want), nullptr) << seq.faultText();
+  }
 }
 
 // Through CAN on the model.
