@@ -26,6 +26,19 @@ cat "$tmp/r.out"
 grep "^omnileap-robot-emu:" "$tmp/e.out"
 [ $rc -eq 0 ] || { cat "$tmp/r.err"; fail "omnileap-replay bus exited $rc"; }
 grep -q "27612 frames sent (fw side" "$tmp/r.out" || fail "not the 27612 frames of the firmware side"
+# The lateness summary is consistent (not a timing assertion): the median and
+# the p99 lie between 0 and the max, in order, and the drift, a difference of
+# two medians of the same wake-ups, cannot exceed the max in size.
+python3 - "$tmp/r.out" <<'PY' || fail "inconsistent lateness summary: $(grep -o 'lateness of .*' "$tmp/r.out")"
+import re, sys
+t = open(sys.argv[1]).read()
+m = re.search(r"max (\d+) us.*first pass: median ([-\d.]+) us, p99 (\d+) us, drift ([-+\d.]+) us over ([\d.]+) s", t)
+assert m, "no summary"
+mx, med, p99, drift, span = (float(x) for x in m.groups())
+assert 0 <= med <= p99 <= mx, (med, p99, mx)
+assert abs(drift) <= mx, (drift, mx)
+assert 2.2 < span < 2.4, span   # the stand log's 2.3 s
+PY
 grep -q "12 of 12 motors in motor mode, 27600 command frames" "$tmp/e.out" || fail "the emulator did not get every motor into motor mode and every command"
 # Only the buses and IDs asked for: the IMU bus has none of the firmware's frames.
 "$bin/omnileap-replay" bus "$tmp/stand.log" --slcan a,b,c,d,e --bus 4 >"$tmp/r.out" 2>&1

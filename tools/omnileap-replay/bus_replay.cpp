@@ -28,6 +28,24 @@ struct Timed {
 
 }  // namespace
 
+LatenessSummary summarizeLateness(const std::vector<int64_t>& late) {
+  LatenessSummary r;
+  if (late.empty()) return r;
+  const auto median = [](std::vector<int64_t> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? double(v[n / 2]) : 0.5 * (double(v[n / 2 - 1]) + double(v[n / 2]));
+  };
+  std::vector<int64_t> all = late;
+  std::sort(all.begin(), all.end());
+  r.median_ns = median(all);
+  r.p99_ns = double(all[std::min(all.size() - 1, size_t(std::ceil(0.99 * double(all.size()))) - 1)]);
+  r.window = std::max<size_t>(1, std::min<size_t>(1000, late.size() / 4));
+  r.drift_ns = median(std::vector<int64_t>(late.end() - long(r.window), late.end())) -
+               median(std::vector<int64_t>(late.begin(), late.begin() + long(r.window)));
+  return r;
+}
+
 int replayOntoBus(const Recording& rec, const BusReplayOptions& o) {
   const std::vector<std::string> names = splitCommaList(o.can.empty() ? o.slcan : o.can);
   if (names.size() != size_t(kBuses)) {
@@ -91,6 +109,13 @@ int replayOntoBus(const Recording& rec, const BusReplayOptions& o) {
   uint64_t sent = 0, failed = 0, late_100 = 0, instants = 0;
   int64_t late_max = 0, late_last = 0;
   double late_sum = 0.0;
+  // Every wake-up's lateness of the first pass, for the median, the p99 and
+  // the drift: a single late wake-up is the machine's latency; drift is the
+  // schedule itself falling behind, i.e. the typical lateness growing over
+  // the run, measured as the median of the last wake-ups minus that of the
+  // first ones.
+  std::vector<int64_t> lateness;
+  lateness.reserve(play.size());
   const int64_t span = play.back().t;
   for (long long loop = 0; !stopRequested() && (o.loops == 0 || loop < o.loops); ++loop) {
     const int64_t t0 = platform::monotonicNs() + 10000000;  // 10 ms to start
@@ -108,6 +133,7 @@ int replayOntoBus(const Recording& rec, const BusReplayOptions& o) {
         late_last = late;
         late_sum += double(late);
         ++instants;
+        if (loop == 0) lateness.push_back(late);
         if (late > 100000) ++late_100;
       }
       if (can::accepted(bus[size_t(t.f.bus)]->send(t.f.frame))) ++sent;
@@ -121,13 +147,16 @@ int replayOntoBus(const Recording& rec, const BusReplayOptions& o) {
     }
   }
   for (int b : used) bus[size_t(b)]->poll(platform::monotonicNs(), platform::monotonicNs() + 20000000);
+  const LatenessSummary ls = summarizeLateness(lateness);
   std::printf("%s: %llu frames sent (%s side, %zu per pass, %lld pass%s, %.3f s each at speed %g), %llu refused; "
               "lateness of the %llu wake-ups at the absolute deadlines: max %.0f us, mean %.1f us, last %.0f us, "
-              "%llu over 100 us%s\n",
+              "%llu over 100 us; first pass: median %.1f us, p99 %.0f us, drift %+.1f us over %.1f s (median of the "
+              "last %zu wake-ups minus the first %zu)%s\n",
               kProg, (unsigned long long)sent, o.side.c_str(), play.size(), o.loops, o.loops == 1 ? "" : "es",
               double(span) * 1e-9 / o.speed, o.speed, (unsigned long long)failed, (unsigned long long)instants,
               double(late_max) * 1e-3, instants ? late_sum / double(instants) * 1e-3 : 0.0, double(late_last) * 1e-3, (unsigned long long)late_100,
-              stopRequested() ? " (stopped)" : "");
+              ls.median_ns * 1e-3, ls.p99_ns * 1e-3, ls.drift_ns * 1e-3, double(span) * 1e-9 / o.speed, ls.window,
+              ls.window, stopRequested() ? " (stopped)" : "");
   std::fflush(stdout);
   return failed == 0 ? 0 : 1;
 }

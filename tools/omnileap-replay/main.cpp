@@ -75,7 +75,8 @@ those that differ is reported at the end (exit 1 if any).
 bus: put the recorded frames of one side onto SocketCAN interfaces or SLCAN
 adapters (log bus b -> the b-th name) at the recorded timing, like canplayer:
 each frame at an absolute deadline (no catch-up bursts), the lateness against
-the deadlines measured and reported (max, mean, the last: the drift).
+the deadlines measured and reported (max, mean, median, p99, and the drift:
+the median lateness of the last 1000 wake-ups minus that of the first 1000).
   --side S                fw (default: the frames the firmware sent, to drive a robot or
                           omnileap-robot-emu), robot (the replies, IMU and error frames, to
                           drive a firmware), all
