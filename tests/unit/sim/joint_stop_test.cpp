@@ -8,21 +8,16 @@
 #include <cmath>
 
 #include "hil/sim/robot_simulator.hpp"
+#include "tests/unit/sim/standing_state.hpp"
 
 using namespace omnileap;
 using namespace omnileap::hil;
+using omnileap::hil::testing::standingState;
 
 namespace {
 
 const config::JointLimits& kLim = config::kRobot.limits;
 constexpr int kKnee = 2;  // FR knee
-
-dyn::RobotState standing(double z) {
-  dyn::RobotState s;
-  for (int j = 0; j < kNumJoints; ++j) s.q[j] = config::kStandJoint[j % kJointsPerLeg];
-  s.position = Vec3(0, 0, z);
-  return s;
-}
 
 // The firmware's damped safe state: kp = 0, kd = safe_kd, no torque.
 ActuatorCommand damped() {
@@ -62,7 +57,7 @@ TEST(JointStops, AJointPressedIntoItsStopSettlesWhereTheSpringCarriesTheTorque) 
   cfg.joint_friction = false;
   cfg.voltage_limit = false;
   RobotSimulator sim(cfg);
-  dyn::RobotState s = standing(1.0);
+  dyn::RobotState s = standingState(1.0);
   s.q[kKnee] = 2.7;
   sim.reset(s);
   ActuatorCommand c;

@@ -7,9 +7,11 @@
 #include <cstring>
 
 #include "hil/sim/robot_simulator.hpp"
+#include "tests/unit/sim/standing_state.hpp"
 
 using namespace omnileap;
 using namespace omnileap::hil;
+using omnileap::hil::testing::standingState;
 
 namespace {
 
@@ -23,13 +25,6 @@ ActuatorCommand holdStand(double kp, double kd) {
     c.joint[j].kd = kd;
   }
   return c;
-}
-
-dyn::RobotState standingState(double height) {
-  dyn::RobotState s;
-  for (int j = 0; j < kNumJoints; ++j) s.q[j] = config::kStandJoint[j % kJointsPerLeg];
-  s.position = Vec3(0, 0, height);
-  return s;
 }
 
 double standHeight() {
