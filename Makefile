@@ -125,6 +125,19 @@ ifneq ($(filter-out 0,$(SANITIZE)),)
 SAN_KEY := +asan-ubsan
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize=vptr,null,nonnull-attribute,returns-nonnull-attribute \
   -fno-sanitize-recover=undefined -Wno-maybe-uninitialized
+# SAN_FILE_FLAGS_<source>: sanitizer flags of one file, after SAN_FLAGS.
+# The QP solver's fully unrolled factorisation at N = 18 and 24 (explicit
+# instances in control/qp, the sizes of qp-solve and of the QP tests) takes
+# minutes to compile under ASan + UBSan with UBSan's object-size, alignment
+# and bounds checks (measured: 18x26 alone 356 s, the five sizes of qp-solve
+# together never finished in 27 CPU-min), about a minute without them (it
+# needs all three off). Those two files only drop them; every other UBSan
+# check stays on there, and ASan still stops any out-of-bounds access at run
+# time. Every other file, N <= 12 included (the firmware's VMC and WBC
+# sizes), keeps the full set.
+SAN_UNROLLED_QP := -fno-sanitize=object-size,alignment,bounds
+SAN_FILE_FLAGS_control/qp/dense_qp_instances_n18.cpp := $(SAN_UNROLLED_QP)
+SAN_FILE_FLAGS_control/qp/dense_qp_instances_n24.cpp := $(SAN_UNROLLED_QP)
 endif
 
 B := build
@@ -157,7 +170,8 @@ MODE_FLAGS_robot := -O3 $(ROBOT_MARCH) -DNDEBUG -g $(ROBOT_WORKAROUND)
 STRICT_DIRS := interface/% control/% drivers/% hil/% firmware/% platform/%
 
 # flags_for <source> <mode>
-flags_for = $(COMMON_FLAGS) $(if $(filter $(STRICT_DIRS),$(1)),$(STRICT_FLAGS),$(LOOSE_FLAGS)) $(MODE_FLAGS_$(2))
+flags_for = $(COMMON_FLAGS) $(if $(filter $(STRICT_DIRS),$(1)),$(STRICT_FLAGS),$(LOOSE_FLAGS)) $(MODE_FLAGS_$(2)) \
+  $(if $(filter check,$(2)),$(SAN_FILE_FLAGS_$(1)))
 
 LDLIBS_COMMON := -lpthread -lutil
 

@@ -10,7 +10,7 @@
 
 #include <cerrno>
 
-#include "control/qp/dense_qp.hpp"
+#include "control/qp/dense_qp_sizes.hpp"
 #include "firmware/runtime/cli.hpp"
 #include "platform/output_file.hpp"
 #include "tools/qp-solve/qp_text.hpp"

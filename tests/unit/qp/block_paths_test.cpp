@@ -11,7 +11,7 @@
 #include <memory>
 #include <random>
 
-#include "control/qp/dense_qp.hpp"
+#include "control/qp/dense_qp_sizes.hpp"
 #include "tests/unit/qp/kkt_check.hpp"
 #include "tests/unit/qp/random_instances.hpp"
 

@@ -9,7 +9,7 @@
 
 #include <random>
 
-#include "control/qp/dense_qp.hpp"
+#include "control/qp/dense_qp_sizes.hpp"
 #include "tests/unit/qp/kkt_check.hpp"
 #include "tests/unit/qp/random_instances.hpp"
 

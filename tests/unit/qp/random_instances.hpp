@@ -11,7 +11,7 @@
 #include <limits>
 #include <random>
 
-#include "control/qp/dense_qp.hpp"
+#include "control/qp/dense_qp_sizes.hpp"
 
 namespace qptest {
 

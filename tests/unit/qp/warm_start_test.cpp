@@ -9,7 +9,7 @@
 #include <cmath>
 #include <limits>
 
-#include "control/qp/dense_qp.hpp"
+#include "control/qp/dense_qp_sizes.hpp"
 #include "tests/unit/qp/kkt_check.hpp"
 #include "tests/unit/qp/vmc_instances.hpp"
 
