@@ -173,7 +173,12 @@ os.execvp("cat", ["cat"])' "$tmp/g" "$tmp/slow.log" "$tmp/ready2" &
 rdpid=$!
 pids+=($rdpid)
 for _ in $(seq 100); do [ -e "$tmp/ready2" ] && break; sleep 0.05; done
-"$BIN" "${RUN[@]}" --fast --ticks 200000 --log-can "$tmp/g" --log-csv "$tmp/slow.csv" >"$tmp/o" 2>"$tmp/e"; rc=$?
+# Under ASan + UBSan (make SANITIZE=1 test) the control stage runs several
+# times slower, and on a loaded machine this long back-to-back run can take
+# it over its budget 3 ticks in a row: a safe state and exit 1. Timing is not
+# what this part checks, so there an overrun is only counted.
+slow_opts=(); case ${OMNILEAP_VARIANT:-} in *asan*) slow_opts=(--no-overrun-safe) ;; esac
+"$BIN" "${RUN[@]}" "${slow_opts[@]}" --fast --ticks 200000 --log-can "$tmp/g" --log-csv "$tmp/slow.csv" >"$tmp/o" 2>"$tmp/e"; rc=$?
 waitExit $rdpid 100 || fail "the slow reader did not see the end of the FIFO"
 [ $rc -eq 4 ] || { cat "$tmp/o" "$tmp/e"; fail "stalled reader: exit $rc, not 4"; }
 line=$(grep "^logs: " "$tmp/o")

@@ -10,4 +10,5 @@ set -u
 unset MAKEFLAGS MFLAGS MAKELEVEL
 cd "$(dirname "$0")/../.." || exit 2
 if [ "${OMNILEAP_HIL_SHORT:-1}" = 0 ]; then echo "skipped: OMNILEAP_HIL_SHORT=0"; exit 77; fi
+case ${OMNILEAP_VARIANT:-} in *asan*) echo "skipped under ASan: the VM runs static binaries and ASan cannot link static (make test runs it)"; exit 77 ;; esac
 bash tests/vm/hil.sh --short --bin build/hil/bin
