@@ -27,6 +27,13 @@ fw::AppConfig programConfig(const char* text) {
   EXPECT_TRUE(fw::parseJumpProgram(text, cfg.program, err, sizeof err)) << err;
   cfg.program.dwell_s = 0.5;
   cfg.startup.hold_ticks = 5;  // the model starts standing (as omnileap-fw-sim --sim)
+#if defined(__SANITIZE_ADDRESS__)
+  // The stage budgets are timed on the real clock: under ASan + UBSan on a
+  // loaded machine the instrumented control stage overran 3 ticks in a row
+  // (safe state, no landing). Timing is not what these tests check, so there
+  // overruns are only counted (omnileap-fw --no-overrun-safe).
+  cfg.overrun_safe = false;
+#endif
   return cfg;
 }
 
