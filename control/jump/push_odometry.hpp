@@ -16,7 +16,10 @@
 //
 // Velocity: IMU prediction v += a_world dt, blended per tick towards the mean
 // of -R (J qd + omega x p_foot) over the loaded feet; in flight it only
-// predicts (ballistic). Position: integrated from that velocity, starting at
+// predicts (ballistic). The configured blend is small (0.001,
+// kJump.odometry_velocity_gain): the IMU carries the push and the loaded
+// feet only bound its drift, because a rolling foot's odometry depends on a
+// foot radius the controller may not know (jump_params.hpp). Position: integrated from that velocity, starting at
 // the estimator's position at the push start.
 #pragma once
 

@@ -12,6 +12,12 @@ namespace omnileap::hil {
 namespace {
 constexpr double kRad2Deg = 180.0 / M_PI;
 double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+Vec3 feetCentre(const Vec3 (&feet)[kNumLegs]) {
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& f : feet) c += f;
+  return c / double(kNumLegs);
+}
+Vec3 horizontal(const Vec3& v) { return Vec3(v.x(), v.y(), 0.0); }
 bool anyFootDown(const ContactReport& c) {
   for (bool b : c.foot_in_contact)
     if (b) return true;
@@ -27,6 +33,9 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
   const Mat3 R0 = start.orientation.toRotationMatrix();
   const double yaw0 = rollPitchYaw(R0).z();
   const double z0 = start.position.z();
+  Vec3 feet_start[kNumLegs];
+  loop.sim().footPositionsWorld(feet_start);
+  const Vec3 feet0 = feetCentre(feet_start);
   r.commanded = Vec3(cmd.distance_m * std::cos(yaw0 + cmd.direction_rad),
                      cmd.distance_m * std::sin(yaw0 + cmd.direction_rad), cmd.yaw_rad);
   r.accepted = loop.command(cmd);
@@ -96,6 +105,12 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
       r.liftoff_v_est = v_est_air;
       r.liftoff_v_true = v_true_air;
       r.liftoff_v_true_at_sample = v_sample_air;
+    }
+    if (stage == FlightPhases::Stage::kGround && phases.liftedOff())
+      r.body_at_liftoff = horizontal(rec.p_true - start.position);
+    if (stage == FlightPhases::Stage::kFlight && phases.touchedDown()) {
+      r.body_at_touchdown = horizontal(rec.p_true - start.position);
+      r.feet_at_touchdown = horizontal(feetCentre(rec.foot_world) - feet0);
     }
     r.lifted_off = phases.liftedOff();
     r.t_liftoff = phases.tLiftoff();

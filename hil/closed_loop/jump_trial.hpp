@@ -49,6 +49,12 @@ struct JumpResult {
   // |v_true_at_sample - v_true| is what the body's acceleration changes the
   // velocity by over the latency.
   Vec3 liftoff_v_est = Vec3::Zero(), liftoff_v_true = Vec3::Zero(), liftoff_v_true_at_sample = Vec3::Zero();
+  // Where the displacement arises (world, horizontal x, y, relative to the
+  // start like achieved): the body origin at lift-off and at touchdown, and
+  // the centre of the four feet at touchdown relative to their centre at the
+  // start (what foot placement in flight aims at the commanded point).
+  Vec3 body_at_liftoff = Vec3::Zero(), body_at_touchdown = Vec3::Zero();
+  Vec3 feet_at_touchdown = Vec3::Zero();
   double apex_m = 0.0;             // highest body origin above its start height during the flight
   double apex_abs_m = 0.0;         // highest body origin above the ground
   double peak_abs_tau[kNumJoints] = {};  // applied joint torque, N m

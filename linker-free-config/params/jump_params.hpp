@@ -72,7 +72,13 @@ constexpr JumpParams makeJump() {
   p.safe_kd = 1.0;
   p.odometry_load_share = 0.15;
   p.odometry_friction_ratio = 0.4;  // mu 0.5 of Table I, with margin
-  p.odometry_velocity_gain = 0.2;   // the estimator's
+  // Like the estimator's push blend (kEstimator.push_velocity_gain): the
+  // accelerometer carries the push. Leg odometry of a rolling foot depends
+  // on the foot radius (its centre moves r per radian of shank rotation),
+  // which the controller cannot know on an unknown robot: at 0.2 the
+  // landing point moved ~1.9 cm per cm of radius mismatch (3.6 cm median
+  // error on point feet against the configured 2 cm spheres).
+  p.odometry_velocity_gain = 0.001;
   p.torque_margin = 0.95;
   p.torque_latency_s = 0.003;
   p.lateral_slip_compensation = 0.45;  // fitted at 0.15 m left and front-left

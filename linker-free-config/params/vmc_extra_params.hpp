@@ -38,6 +38,16 @@ struct VmcExtraParams {
   // (README "Deviations"). tests/unit/dynamics checks it against the model.
   // {0, 0, 0} is the paper's single rigid body at the origin.
   double com_offset_body[3];
+  // Attitude PD gains the controller uses in place of Table I's kp_w, kd_w
+  // (config::kVmc keeps Table I's 800 / (20, 10, 20); setting these to those
+  // values restores the paper). Table I's attitude loop has a damping ratio
+  // of 0.18-0.35: on randomised robots (friction below the QP's mu, feet that
+  // unload in a sideways push, CoM offsets) the body left the ground turning
+  // at 1-2 rad/s and landed pitched or rolled beyond 15 deg in 6 % of jumps.
+  // kp 1600, kd 80 (damping ratio 1.0, 40 rad/s) stop the turning during the
+  // push (README "Deviations", docs/jump-accuracy.md).
+  double attitude_kp_w[3];
+  double attitude_kd_w[3];
 };
 
 constexpr VmcExtraParams makeVmcExtra() {
@@ -48,6 +58,8 @@ constexpr VmcExtraParams makeVmcExtra() {
   p.horizontal_friction_fraction = 0.9;
   p.accel_feedforward = 1.0;
   setAll(p.com_offset_body, -0.007132, 0.0, -0.009369);
+  setAll(p.attitude_kp_w, 1600.0, 1600.0, 1600.0);
+  setAll(p.attitude_kd_w, 80.0, 80.0, 80.0);
   return p;
 }
 inline constexpr VmcExtraParams kVmcExtra = makeVmcExtra();

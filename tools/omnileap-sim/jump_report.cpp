@@ -104,6 +104,10 @@ void writeJson(FILE* f, const std::vector<NamedResult>& results) {
                  J(r.liftoff_v_true.x(), 5).c_str(), J(r.liftoff_v_true.y(), 5).c_str(), J(r.liftoff_v_true.z(), 5).c_str());
     std::fprintf(f, "   \"liftoff_v_true_at_sample\": [%s, %s, %s],\n", J(r.liftoff_v_true_at_sample.x(), 5).c_str(),
                  J(r.liftoff_v_true_at_sample.y(), 5).c_str(), J(r.liftoff_v_true_at_sample.z(), 5).c_str());
+    std::fprintf(f, "   \"body_at_liftoff\": [%s, %s], \"body_at_touchdown\": [%s, %s], \"feet_at_touchdown\": [%s, %s],\n",
+                 J(r.body_at_liftoff.x(), 5).c_str(), J(r.body_at_liftoff.y(), 5).c_str(),
+                 J(r.body_at_touchdown.x(), 5).c_str(), J(r.body_at_touchdown.y(), 5).c_str(),
+                 J(r.feet_at_touchdown.x(), 5).c_str(), J(r.feet_at_touchdown.y(), 5).c_str());
     std::fprintf(f, "   \"accel_clipped_samples\": %d, \"accel_over_max_run\": %d,\n", r.accel_clipped_samples,
                  r.accel_over_max_run);
     std::fprintf(f, "   \"peak_abs_torque\": %s, \"torque_limit\": %s, \"max_torque_ratio\": %s,\n",
