@@ -345,8 +345,12 @@ void JumpController::controlStage(const SensorData& s, ActuatorCommand& out) {
     goSafe(SafeReason::kBadOutput, out);
     return;
   }
-  status_.torque_limited += limitCommandedTorque(out, s.joints.q, s.joints.qd, config::kJump.torque_margin,
-                                                config::kJump.torque_latency_s);
+  // LANDING starts before the planned touchdown (kJump.landing_early); the
+  // impact window runs from there to impact_window_s after it.
+  const bool impact = status_.phase == Phase::kLanding &&
+                      t - status_.t_flight < status_.target.flight_time + config::kJump.impact_window_s;
+  const double margin = impact ? config::kJump.impact_torque_margin : config::kJump.torque_margin;
+  status_.torque_limited += limitCommandedTorque(out, s.joints.q, s.joints.qd, margin, config::kJump.torque_latency_s);
 }
 
 PushOdometryParams JumpController::odometryParams() const {

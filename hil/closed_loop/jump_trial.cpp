@@ -74,7 +74,11 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
       const double tc = std::max(std::abs(jump::commandedTorque(jc, q_begin[j], qd_begin[j])),
                                  std::abs(jump::commandedTorque(jc, rec.q[j], rec.qd[j])));
       r.peak_abs_tau_cmd[j] = std::max(r.peak_abs_tau_cmd[j], tc);
-      r.max_commanded_ratio = std::max(r.max_commanded_ratio, tc / lim[j % kJointsPerLeg]);
+      if (tc / lim[j % kJointsPerLeg] > r.max_commanded_ratio) {
+        r.max_commanded_ratio = tc / lim[j % kJointsPerLeg];
+        r.max_commanded_phase = st.phase;
+        r.max_commanded_t = t - r.t_command;
+      }
     }
     for (int j = 0; j < kNumJoints; ++j) {
       const double a = std::abs(rec.tau[j]), ff = std::abs(rec.tau_ff[j]);

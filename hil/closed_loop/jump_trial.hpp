@@ -65,6 +65,8 @@ struct JumpResult {
   double peak_abs_tau_cmd[kNumJoints] = {};
   double peak_commanded_torque = 0.0;  // max over joints
   double max_commanded_ratio = 0.0;    // max over joints and time of |tau_cmd| / limit
+  jump::Phase max_commanded_phase = jump::Phase::kStand;  // the controller's phase at that maximum
+  double max_commanded_t = 0.0;        // s after the command
   double peak_abs_torque = 0.0;    // max over joints
   double torque_limit = 0.0;       // limit of the joint with the largest |tau| / limit
   double max_torque_ratio = 0.0;   // max over joints and time of |tau| / limit

@@ -33,6 +33,12 @@ struct JumpParams {
   // within this fraction of the joint torque limit (the motor board
   // re-evaluates the PD between ticks, so the margin absorbs that drift).
   double torque_margin;
+  // The same fraction for the first impact_window_s of LANDING: at
+  // touchdown the joint rates jump within a tick (knee ~10 rad/s), after
+  // the sample the command was limited on, and the motor board's kd term
+  // grows with them; the smaller margin leaves room for it.
+  double impact_torque_margin;
+  double impact_window_s;
   // The motor board evaluates that law on the joint state it has when the
   // command arrives, later than the sample the command was computed from:
   // the tick itself (1 ms) plus the sensor and command latency (up to 2 ms
@@ -80,6 +86,8 @@ constexpr JumpParams makeJump() {
   // error on point feet against the configured 2 cm spheres).
   p.odometry_velocity_gain = 0.001;
   p.torque_margin = 0.95;
+  p.impact_torque_margin = 0.75;
+  p.impact_window_s = 0.05;
   p.torque_latency_s = 0.003;
   p.lateral_slip_compensation = 0.45;  // fitted at 0.15 m left and front-left
   p.push_momentum_gain = 1.0;

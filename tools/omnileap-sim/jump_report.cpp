@@ -112,8 +112,9 @@ void writeJson(FILE* f, const std::vector<NamedResult>& results) {
                  r.accel_over_max_run);
     std::fprintf(f, "   \"peak_abs_torque\": %s, \"torque_limit\": %s, \"max_torque_ratio\": %s,\n",
                  J(r.peak_abs_torque, 3).c_str(), J(r.torque_limit, 1).c_str(), J(r.max_torque_ratio, 4).c_str());
-    std::fprintf(f, "   \"peak_commanded_torque\": %s, \"max_commanded_ratio\": %s,\n", J(r.peak_commanded_torque, 3).c_str(),
-                 J(r.max_commanded_ratio, 4).c_str());
+    std::fprintf(f, "   \"peak_commanded_torque\": %s, \"max_commanded_ratio\": %s, \"max_commanded_phase\": \"%s\", \"max_commanded_t\": %s,\n",
+                 J(r.peak_commanded_torque, 3).c_str(), J(r.max_commanded_ratio, 4).c_str(),
+                 jump::toString(r.max_commanded_phase), J(r.max_commanded_t, 4).c_str());
     std::fprintf(f, "   \"peak_abs_torque_per_joint\": {");
     for (int j = 0; j < 12; ++j)
       std::fprintf(f, "%s\"%s\": {\"tau\": %s, \"tau_ff\": %s, \"tau_cmd\": %s, \"limit\": %s}", j ? ", " : "",
