@@ -214,14 +214,15 @@ void JumpController::pushControl(const SensorData& s, ActuatorCommand& out, doub
     const Mat3 Ic = H_.block<3, 3>(0, 0);
     const Vec3 w_comp = -(Ic.inverse() * l_legs);
     if (w_comp.allFinite()) {
-      in.ref.omega_body.head<2>() += km * w_comp.head<2>();
+      const Vec3 w_ref = km * Vec3(config::kJump.push_momentum_roll_scale * w_comp.x(), w_comp.y(), 0.0);
+      in.ref.omega_body.head<2>() += w_ref.head<2>();
       // The attitude reference turns with that rate: with R_ref held level,
       // the attitude PD (kp_w 800 against kd_w 10) pulls the body back
       // within a few ms and cancels the rate feed-forward, so the body left
       // with the legs' momentum still uncompensated and pitched ~0.7 rad/s
       // nose-up through every flight.
       const double dt = t - t_tilt_;
-      if (dt > 0.0 && dt < 0.01) tilt_ref_.head<2>() += km * w_comp.head<2>() * dt;
+      if (dt > 0.0 && dt < 0.01) tilt_ref_.head<2>() += w_ref.head<2>() * dt;
     }
     t_tilt_ = t;
     const double a = tilt_ref_.norm();

@@ -59,6 +59,13 @@ struct JumpParams {
   // flight the PD stops the legs and the body would otherwise inherit theirs
   // (the pitch that grows through the flight). 0 = the paper's body-rate law.
   double push_momentum_gain;
+  // The roll row's share of that gain relative to pitch. With the stiffer
+  // attitude PD (kVmcExtra.attitude_kp_w / kd_w) the body follows the
+  // compensation closely; in a sideways push the legs swing back in flight
+  // and the body, left level in roll at 1.0, landed rolled 12.7 deg. 1.15 is
+  // the measured choice: 1.0 and 1.3 gave 99.2 % and 92.2 % success on
+  // randomised robots (seed 1), 1.15 gave 99.0 % with 9.9 deg sideways roll.
+  double push_momentum_roll_scale;
 };
 
 constexpr JumpParams makeJump() {
@@ -91,6 +98,7 @@ constexpr JumpParams makeJump() {
   p.torque_latency_s = 0.003;
   p.lateral_slip_compensation = 0.45;  // fitted at 0.15 m left and front-left
   p.push_momentum_gain = 1.0;
+  p.push_momentum_roll_scale = 1.15;
   return p;
 }
 inline constexpr JumpParams kJump = makeJump();
