@@ -49,6 +49,12 @@ struct JumpResult {
   // |v_true_at_sample - v_true| is what the body's acceleration changes the
   // velocity by over the latency.
   Vec3 liftoff_v_est = Vec3::Zero(), liftoff_v_true = Vec3::Zero(), liftoff_v_true_at_sample = Vec3::Zero();
+  // Where the displacement arises (world, horizontal x, y, relative to the
+  // start like achieved): the body origin at lift-off and at touchdown, and
+  // the centre of the four feet at touchdown relative to their centre at the
+  // start (what foot placement in flight aims at the commanded point).
+  Vec3 body_at_liftoff = Vec3::Zero(), body_at_touchdown = Vec3::Zero();
+  Vec3 feet_at_touchdown = Vec3::Zero();
   double apex_m = 0.0;             // highest body origin above its start height during the flight
   double apex_abs_m = 0.0;         // highest body origin above the ground
   double peak_abs_tau[kNumJoints] = {};  // applied joint torque, N m
@@ -59,6 +65,8 @@ struct JumpResult {
   double peak_abs_tau_cmd[kNumJoints] = {};
   double peak_commanded_torque = 0.0;  // max over joints
   double max_commanded_ratio = 0.0;    // max over joints and time of |tau_cmd| / limit
+  jump::Phase max_commanded_phase = jump::Phase::kStand;  // the controller's phase at that maximum
+  double max_commanded_t = 0.0;        // s after the command
   double peak_abs_torque = 0.0;    // max over joints
   double torque_limit = 0.0;       // limit of the joint with the largest |tau| / limit
   double max_torque_ratio = 0.0;   // max over joints and time of |tau| / limit

@@ -33,6 +33,12 @@ struct JumpParams {
   // within this fraction of the joint torque limit (the motor board
   // re-evaluates the PD between ticks, so the margin absorbs that drift).
   double torque_margin;
+  // The same fraction for the first impact_window_s of LANDING: at
+  // touchdown the joint rates jump within a tick (knee ~10 rad/s), after
+  // the sample the command was limited on, and the motor board's kd term
+  // grows with them; the smaller margin leaves room for it.
+  double impact_torque_margin;
+  double impact_window_s;
   // The motor board evaluates that law on the joint state it has when the
   // command arrives, later than the sample the command was computed from:
   // the tick itself (1 ms) plus the sensor and command latency (up to 2 ms
@@ -53,6 +59,13 @@ struct JumpParams {
   // flight the PD stops the legs and the body would otherwise inherit theirs
   // (the pitch that grows through the flight). 0 = the paper's body-rate law.
   double push_momentum_gain;
+  // The roll row's share of that gain relative to pitch. With the stiffer
+  // attitude PD (kVmcExtra.attitude_kp_w / kd_w) the body follows the
+  // compensation closely; in a sideways push the legs swing back in flight
+  // and the body, left level in roll at 1.0, landed rolled 12.7 deg. 1.15 is
+  // the measured choice: 1.0 and 1.3 gave 99.2 % and 92.2 % success on
+  // randomised robots (seed 1), 1.15 gave 99.0 % with 9.9 deg sideways roll.
+  double push_momentum_roll_scale;
 };
 
 constexpr JumpParams makeJump() {
@@ -72,11 +85,20 @@ constexpr JumpParams makeJump() {
   p.safe_kd = 1.0;
   p.odometry_load_share = 0.15;
   p.odometry_friction_ratio = 0.4;  // mu 0.5 of Table I, with margin
-  p.odometry_velocity_gain = 0.2;   // the estimator's
+  // Like the estimator's push blend (kEstimator.push_velocity_gain): the
+  // accelerometer carries the push. Leg odometry of a rolling foot depends
+  // on the foot radius (its centre moves r per radian of shank rotation),
+  // which the controller cannot know on an unknown robot: at 0.2 the
+  // landing point moved ~1.9 cm per cm of radius mismatch (3.6 cm median
+  // error on point feet against the configured 2 cm spheres).
+  p.odometry_velocity_gain = 0.001;
   p.torque_margin = 0.95;
+  p.impact_torque_margin = 0.75;
+  p.impact_window_s = 0.05;
   p.torque_latency_s = 0.003;
   p.lateral_slip_compensation = 0.45;  // fitted at 0.15 m left and front-left
   p.push_momentum_gain = 1.0;
+  p.push_momentum_roll_scale = 1.15;
   return p;
 }
 inline constexpr JumpParams kJump = makeJump();

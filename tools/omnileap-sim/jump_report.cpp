@@ -104,12 +104,17 @@ void writeJson(FILE* f, const std::vector<NamedResult>& results) {
                  J(r.liftoff_v_true.x(), 5).c_str(), J(r.liftoff_v_true.y(), 5).c_str(), J(r.liftoff_v_true.z(), 5).c_str());
     std::fprintf(f, "   \"liftoff_v_true_at_sample\": [%s, %s, %s],\n", J(r.liftoff_v_true_at_sample.x(), 5).c_str(),
                  J(r.liftoff_v_true_at_sample.y(), 5).c_str(), J(r.liftoff_v_true_at_sample.z(), 5).c_str());
+    std::fprintf(f, "   \"body_at_liftoff\": [%s, %s], \"body_at_touchdown\": [%s, %s], \"feet_at_touchdown\": [%s, %s],\n",
+                 J(r.body_at_liftoff.x(), 5).c_str(), J(r.body_at_liftoff.y(), 5).c_str(),
+                 J(r.body_at_touchdown.x(), 5).c_str(), J(r.body_at_touchdown.y(), 5).c_str(),
+                 J(r.feet_at_touchdown.x(), 5).c_str(), J(r.feet_at_touchdown.y(), 5).c_str());
     std::fprintf(f, "   \"accel_clipped_samples\": %d, \"accel_over_max_run\": %d,\n", r.accel_clipped_samples,
                  r.accel_over_max_run);
     std::fprintf(f, "   \"peak_abs_torque\": %s, \"torque_limit\": %s, \"max_torque_ratio\": %s,\n",
                  J(r.peak_abs_torque, 3).c_str(), J(r.torque_limit, 1).c_str(), J(r.max_torque_ratio, 4).c_str());
-    std::fprintf(f, "   \"peak_commanded_torque\": %s, \"max_commanded_ratio\": %s,\n", J(r.peak_commanded_torque, 3).c_str(),
-                 J(r.max_commanded_ratio, 4).c_str());
+    std::fprintf(f, "   \"peak_commanded_torque\": %s, \"max_commanded_ratio\": %s, \"max_commanded_phase\": \"%s\", \"max_commanded_t\": %s,\n",
+                 J(r.peak_commanded_torque, 3).c_str(), J(r.max_commanded_ratio, 4).c_str(),
+                 jump::toString(r.max_commanded_phase), J(r.max_commanded_t, 4).c_str());
     std::fprintf(f, "   \"peak_abs_torque_per_joint\": {");
     for (int j = 0; j < 12; ++j)
       std::fprintf(f, "%s\"%s\": {\"tau\": %s, \"tau_ff\": %s, \"tau_cmd\": %s, \"limit\": %s}", j ? ", " : "",
