@@ -217,10 +217,11 @@ void JumpController::pushControl(const SensorData& s, ActuatorCommand& out, doub
       const Vec3 w_ref = km * Vec3(config::kJump.push_momentum_roll_scale * w_comp.x(), w_comp.y(), 0.0);
       in.ref.omega_body.head<2>() += w_ref.head<2>();
       // The attitude reference turns with that rate: with R_ref held level,
-      // the attitude PD (kp_w 800 against kd_w 10) pulls the body back
-      // within a few ms and cancels the rate feed-forward, so the body left
-      // with the legs' momentum still uncompensated and pitched ~0.7 rad/s
-      // nose-up through every flight.
+      // the attitude PD pulls the body back within a few ms and cancels the
+      // rate feed-forward, so the body left with the legs' momentum still
+      // uncompensated (with Table I's gains it pitched ~0.7 rad/s nose-up
+      // through every flight). Roll is scaled separately
+      // (kJump.push_momentum_roll_scale, jump_params.hpp).
       const double dt = t - t_tilt_;
       if (dt > 0.0 && dt < 0.01) tilt_ref_.head<2>() += w_ref.head<2>() * dt;
     }
