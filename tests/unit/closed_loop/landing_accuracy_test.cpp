@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "hil/closed_loop/draw_trial.hpp"
 #include "hil/closed_loop/jump_trial.hpp"
 
 using namespace omnileap;
@@ -60,5 +61,40 @@ TEST(LandingAccuracy, NoCommandedTorqueBeyondTheLimitOverAJump) {
     EXPECT_LE(r.max_commanded_ratio, 1.0);
     // The torque the motors put out then stays inside the limit as well.
     EXPECT_LE(r.max_torque_ratio, 1.0);
+  }
+}
+
+// The controller assumes 0.0202 m foot spheres; on point feet a rolling
+// foot's leg odometry is off by 2 cm x the shank rate. The flight places
+// the feet from accelerometer odometry (kJump.odometry_velocity_gain), so
+// the landing point does not depend on the radius: with the leg odometry
+// trusted (blend 0.2) these jumps landed 3-4 cm (20-25 %) short along the
+// body's forward axis; now under 10 %.
+TEST(LandingAccuracy, PointFeetLandWhereCommandedAlthoughTheControllerAssumesSpheres) {
+  const Case cases[] = {{0, 0.15}, {90, 0.15}, {-135, 0.15}};
+  for (const Case& c : cases) {
+    hil::RobotDraw d = hil::nominalDraw(c.deg * M_PI / 180.0, c.dist);
+    d.foot_radius = 0.0;
+    hil::ClosedLoop loop(hil::plantSimConfig(d), hil::plantRobot(d));
+    const hil::JumpResult r = hil::runDrawTrial(loop, d);
+    ASSERT_TRUE(r.accepted);
+    EXPECT_TRUE(r.success) << c.deg;
+    EXPECT_LT(relativeError(r), 0.10) << c.deg << " deg";
+  }
+}
+
+// Randomised plants with a tick of sensor and command latency: the joint
+// rates jump at touchdown after the sample a command is limited on. These
+// draws of `omnileap-sim --sweep 500 --randomize --seed 1` ask for 1.01,
+// 1.05 and 1.07 x the limit with the 0.95 margin throughout; the 0.75
+// impact margin (kJump.impact_torque_margin) keeps them within it.
+TEST(LandingAccuracy, NoCommandedTorqueBeyondTheLimitOnRandomisedPlantsAtImpact) {
+  for (uint64_t k : {4u, 11u, 16u}) {
+    const hil::RobotDraw d = hil::drawRobot(1, k);
+    hil::ClosedLoop loop(hil::plantSimConfig(d), hil::plantRobot(d));
+    const hil::JumpResult r = hil::runDrawTrial(loop, d);
+    ASSERT_TRUE(r.accepted);
+    ASSERT_TRUE(r.touched_down) << "draw " << k;
+    EXPECT_LE(r.max_commanded_ratio, 1.0) << "draw " << k;
   }
 }

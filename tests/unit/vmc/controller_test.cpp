@@ -341,3 +341,37 @@ TEST(Vmc, TickDoesNotAllocate) {
   Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_TRUE(out.tau.allFinite());
 }
+
+TEST(Vmc, AttitudeGainsAreTheExtraParametersNotTableI) {
+  // The attitude PD runs on kVmcExtra.attitude_kp_w / attitude_kd_w (Table I's
+  // kVmc.kp_w / kd_w stay the paper's): a body rolled by a small angle th and
+  // turning at w about x, reference level and still, gets the angular
+  // acceleration demand -kp th - kd w of the extra's gains.
+  config::VmcExtraParams extra = config::kVmcExtra;
+  const double kp[3] = {1000.0, 2000.0, 3000.0}, kd[3] = {30.0, 40.0, 50.0};
+  for (int k = 0; k < 3; ++k) {
+    extra.attitude_kp_w[k] = kp[k];
+    extra.attitude_kd_w[k] = kd[k];
+  }
+  VirtualModelController vmc(config::kVmc, config::kSrb, extra);
+  for (int axis = 0; axis < 3; ++axis) {
+    VmcInput in = standing();
+    const double th = 1e-4, w = 0.01;
+    Vec3 th_v = Vec3::Zero(), w_v = Vec3::Zero();
+    th_v[axis] = th;
+    w_v[axis] = w;
+    in.body.R = vmc_test::expSo3(th_v);
+    in.body.omega_body = w_v;
+    VmcOutput out;
+    vmc.compute(in, out);
+    EXPECT_NEAR(out.wdot_ref[axis], -kp[axis] * th - kd[axis] * w, 1e-6) << "axis " << axis;
+  }
+  // And the default controller uses the configured extra gains, not Table I's.
+  VirtualModelController dflt;
+  VmcInput in = standing();
+  in.body.omega_body = Vec3(0.01, 0.0, 0.0);
+  VmcOutput out;
+  dflt.compute(in, out);
+  EXPECT_NEAR(out.wdot_ref.x(), -config::kVmcExtra.attitude_kd_w[0] * 0.01, 1e-9);
+  EXPECT_NE(config::kVmcExtra.attitude_kd_w[0], config::kVmc.kd_w[0]);
+}
