@@ -25,8 +25,8 @@ LandingPosture landingPosture(const Vec3& v_body);
 // shift_world (horizontal, world frame), then expressed in the body frame of
 // attitude R (world <- body). A body that pitches or rolls in flight thus
 // still puts its feet where the landing needs them: in the body frame, the
-// 7-10 deg nose-up pitch the built-in model has at touchdown (0.12-0.17 rad,
-// control/flight/README.md) moves feet 0.27 m below the body 3.3-4.5 cm
+// 2-4 deg nose-up pitch the built-in model has at touchdown
+// (control/flight/README.md) moves feet 0.27 m below the body 0.9-1.9 cm
 // forward, and the stance re-centring carries the body there.
 LandingPosture levelLandingPosture(const Mat3& R, double yaw, const Vec3& shift_world);
 

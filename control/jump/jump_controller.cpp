@@ -251,27 +251,26 @@ void JumpController::pushControl(const SensorData& s, ActuatorCommand& out, doub
 bool JumpController::estimateStage(const SensorData& s) {
   ++tick_count_;
   if (status_.phase == Phase::kSafe) return false;
-  SafeReason bad = checkSensors(s);
+  // A reading beyond the accelerometer's range is its saturation: a fault
+  // only when it stays there (config::kImuLimits.accel_over_samples); a
+  // touchdown impact on stiff ground is a sample or two. Until then the
+  // estimator gets the clipped reading, and the rest of the sample is
+  // checked as usual.
+  const double a_max = config::kImuLimits.max_accel;
+  const bool accel_over = s.imu.accel.allFinite() && s.imu.accel.cwiseAbs().maxCoeff() > a_max;
+  accel_over_run_ = accel_over ? accel_over_run_ + 1 : 0;
   const SensorData* used = &s;
   SensorData clipped;
-  if (bad == SafeReason::kAccelOutOfRange) {
-    // A reading beyond the accelerometer's range is its saturation: a fault
-    // only when it stays there (config::kImuLimits.accel_over_samples); a
-    // touchdown impact on stiff ground is a sample or two. The estimator
-    // gets the clipped reading, and the rest of the sample is checked.
-    const double a_max = config::kImuLimits.max_accel;
-    ++accel_over_run_;
+  if (accel_over) {
     status_.accel_clipped_samples++;
-    if (accel_over_run_ > status_.accel_over_max_run) status_.accel_over_max_run = accel_over_run_;
+    status_.accel_over_max_run = std::max(status_.accel_over_max_run, accel_over_run_);
     if (accel_over_run_ < config::kImuLimits.accel_over_samples) {
       clipped = s;
       clipped.imu.accel = clipped.imu.accel.cwiseMax(-a_max).cwiseMin(a_max);
       used = &clipped;
-      bad = checkSensors(clipped);
     }
-  } else {
-    accel_over_run_ = 0;
   }
+  const SafeReason bad = checkSensors(*used);
   if (bad != SafeReason::kNone) {
     status_.phase = Phase::kSafe;
     status_.safe_reason = bad;

@@ -19,8 +19,9 @@
 // predicts (ballistic). The configured blend is small (0.001,
 // kJump.odometry_velocity_gain): the IMU carries the push and the loaded
 // feet only bound its drift, because a rolling foot's odometry depends on a
-// foot radius the controller may not know (jump_params.hpp). Position: integrated from that velocity, starting at
-// the estimator's position at the push start.
+// foot radius the controller may not know (jump_params.hpp). Position:
+// integrated from that velocity, starting at the estimator's position at the
+// push start.
 #pragma once
 
 #include "control/estimator/state_estimator.hpp"

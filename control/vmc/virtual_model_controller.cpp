@@ -23,6 +23,7 @@ VirtualModelController::VirtualModelController(const config::VmcParams& vmc,
       weights_(grfQpWeights(vmc)),
       extra_(extra),
       com_offset_(extra.com_offset_body[0], extra.com_offset_body[1], extra.com_offset_body[2]) {
+  // The attitude gains are the extra parameters', not Table I's (vmc_extra_params.hpp).
   body_gains_.kp_w = Vec3(extra.attitude_kp_w[0], extra.attitude_kp_w[1], extra.attitude_kp_w[2]);
   body_gains_.kd_w = Vec3(extra.attitude_kd_w[0], extra.attitude_kd_w[1], extra.attitude_kd_w[2]);
   cartesian_.kcp = Vec3(vmc.kcp[0], vmc.kcp[1], vmc.kcp[2]);

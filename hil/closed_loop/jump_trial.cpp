@@ -12,11 +12,6 @@ namespace omnileap::hil {
 namespace {
 constexpr double kRad2Deg = 180.0 / M_PI;
 double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
-Vec3 feetCentre(const Vec3 (&feet)[kNumLegs]) {
-  Vec3 c = Vec3::Zero();
-  for (const Vec3& f : feet) c += f;
-  return c / double(kNumLegs);
-}
 Vec3 horizontal(const Vec3& v) { return Vec3(v.x(), v.y(), 0.0); }
 bool anyFootDown(const ContactReport& c) {
   for (bool b : c.foot_in_contact)
@@ -74,11 +69,7 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
       const double tc = std::max(std::abs(jump::commandedTorque(jc, q_begin[j], qd_begin[j])),
                                  std::abs(jump::commandedTorque(jc, rec.q[j], rec.qd[j])));
       r.peak_abs_tau_cmd[j] = std::max(r.peak_abs_tau_cmd[j], tc);
-      if (tc / lim[j % kJointsPerLeg] > r.max_commanded_ratio) {
-        r.max_commanded_ratio = tc / lim[j % kJointsPerLeg];
-        r.max_commanded_phase = st.phase;
-        r.max_commanded_t = t - r.t_command;
-      }
+      noteCommandedRatio(r, tc / lim[j % kJointsPerLeg], st.phase, t - r.t_command);
     }
     for (int j = 0; j < kNumJoints; ++j) {
       const double a = std::abs(rec.tau[j]), ff = std::abs(rec.tau_ff[j]);
@@ -110,12 +101,7 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
       r.liftoff_v_true = v_true_air;
       r.liftoff_v_true_at_sample = v_sample_air;
     }
-    if (stage == FlightPhases::Stage::kGround && phases.liftedOff())
-      r.body_at_liftoff = horizontal(rec.p_true - start.position);
-    if (stage == FlightPhases::Stage::kFlight && phases.touchedDown()) {
-      r.body_at_touchdown = horizontal(rec.p_true - start.position);
-      r.feet_at_touchdown = horizontal(feetCentre(rec.foot_world) - feet0);
-    }
+    notePhasePositions(r, stage, phases, rec, start.position, feet0);
     r.lifted_off = phases.liftedOff();
     r.t_liftoff = phases.tLiftoff();
     r.touched_down = phases.touchedDown();
@@ -157,6 +143,29 @@ JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const Ju
   if (!std::isfinite(r.min_friction_margin)) r.min_friction_margin = 0.0;
   r.success = jumpSucceeded(r, p);
   return r;
+}
+
+Vec3 feetCentre(const Vec3 (&feet)[kNumLegs]) {
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& f : feet) c += f;
+  return c / double(kNumLegs);
+}
+
+void notePhasePositions(JumpResult& r, FlightPhases::Stage stage, const FlightPhases& phases, const TickRecord& rec,
+                        const Vec3& body0, const Vec3& feet0) {
+  if (stage == FlightPhases::Stage::kGround && phases.liftedOff())
+    r.body_at_liftoff = horizontal(rec.p_true - body0);
+  if (stage == FlightPhases::Stage::kFlight && phases.touchedDown()) {
+    r.body_at_touchdown = horizontal(rec.p_true - body0);
+    r.feet_at_touchdown = horizontal(feetCentre(rec.foot_world) - feet0);
+  }
+}
+
+void noteCommandedRatio(JumpResult& r, double ratio, jump::Phase phase, double t_since_command) {
+  if (!(ratio > r.max_commanded_ratio)) return;
+  r.max_commanded_ratio = ratio;
+  r.max_commanded_phase = phase;
+  r.max_commanded_t = t_since_command;
 }
 
 bool jumpSucceeded(const JumpResult& r, const JumpTrialParams& p) {

@@ -19,6 +19,7 @@
 #pragma once
 
 #include "hil/closed_loop/closed_loop.hpp"
+#include "hil/closed_loop/flight_phases.hpp"
 
 namespace omnileap::hil {
 
@@ -83,6 +84,18 @@ struct JumpResult {
 };
 
 JumpResult runJumpTrial(ClosedLoop& loop, const jump::JumpCommand& cmd, const JumpTrialParams& p = JumpTrialParams{});
+
+// Measurements every scorer takes the same way, one tick at a time (the
+// built-in model here, MuJoCo in tools/omnileap-mujoco/mujoco_rig.cpp):
+//  - where the displacement arises: the body origin at the lift-off tick and
+//    at the touchdown tick, and the feet's centre at touchdown, relative to
+//    body0 / feet0 at the command (stage: what FlightPhases::update returned);
+//  - the largest commanded-torque ratio, with the controller's phase and the
+//    time after the command at which it occurred.
+Vec3 feetCentre(const Vec3 (&feet)[kNumLegs]);
+void notePhasePositions(JumpResult& r, FlightPhases::Stage stage, const FlightPhases& phases, const TickRecord& rec,
+                        const Vec3& body0, const Vec3& feet0);
+void noteCommandedRatio(JumpResult& r, double ratio, jump::Phase phase, double t_since_command);
 
 // The success criteria above, on a result whose measurements are filled in
 // (also by the scoring of other plants, e.g. tools/omnileap-mujoco).

@@ -88,6 +88,7 @@ hil::JumpResult MujocoRig::jump(const jump::JumpCommand& cmd, const hil::JumpTri
   r.command = cmd;
   r.t_command = plant_.time();
   const Vec3 start = plant_.position();
+  const Vec3 feet0 = hil::feetCentre(rec_.foot_world);
   const double yaw0 = hil::rollPitchYaw(plant_.orientation().toRotationMatrix()).z();
   r.commanded = Vec3(cmd.distance_m * std::cos(yaw0 + cmd.direction_rad),
                      cmd.distance_m * std::sin(yaw0 + cmd.direction_rad), cmd.yaw_rad);
@@ -107,7 +108,7 @@ hil::JumpResult MujocoRig::jump(const jump::JumpCommand& cmd, const hil::JumpTri
       const double tc = c.max_abs_tau_cmd[j], a = std::abs(c.tau_out[j]), ff = std::abs(cmd_.joint[j].tau_ff);
       const double l = lim[j % kJointsPerLeg];
       r.peak_abs_tau_cmd[j] = std::max(r.peak_abs_tau_cmd[j], tc);
-      r.max_commanded_ratio = std::max(r.max_commanded_ratio, tc / l);
+      hil::noteCommandedRatio(r, tc / l, static_cast<jump::Phase>(st.phase), t - r.t_command);
       r.peak_abs_tau[j] = std::max(r.peak_abs_tau[j], a);
       r.peak_abs_tau_ff[j] = std::max(r.peak_abs_tau_ff[j], ff);
       if (a / l > r.max_torque_ratio) {
@@ -121,6 +122,7 @@ hil::JumpResult MujocoRig::jump(const jump::JumpCommand& cmd, const hil::JumpTri
     if (plant_.diverged()) r.diverged = true;
     // Lift-off and touchdown as on the built-in model (hil/closed_loop/flight_phases.hpp).
     const hil::FlightPhases::Stage stage = phases.update(t, anyFootDown(c));
+    hil::notePhasePositions(r, stage, phases, rec_, start, feet0);
     r.lifted_off = phases.liftedOff();
     r.t_liftoff = phases.tLiftoff();
     r.touched_down = phases.touchedDown();

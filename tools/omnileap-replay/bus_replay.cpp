@@ -31,14 +31,17 @@ struct Timed {
 LatenessSummary summarizeLateness(const std::vector<int64_t>& late) {
   LatenessSummary r;
   if (late.empty()) return r;
-  const auto median = [](std::vector<int64_t> v) {
-    std::sort(v.begin(), v.end());
+  const auto sortedMedian = [](const std::vector<int64_t>& v) {
     const size_t n = v.size();
     return n % 2 ? double(v[n / 2]) : 0.5 * (double(v[n / 2 - 1]) + double(v[n / 2]));
   };
+  const auto median = [&](std::vector<int64_t> v) {
+    std::sort(v.begin(), v.end());
+    return sortedMedian(v);
+  };
   std::vector<int64_t> all = late;
   std::sort(all.begin(), all.end());
-  r.median_ns = median(all);
+  r.median_ns = sortedMedian(all);
   r.p99_ns = double(all[std::min(all.size() - 1, size_t(std::ceil(0.99 * double(all.size()))) - 1)]);
   r.window = std::max<size_t>(1, std::min<size_t>(1000, late.size() / 4));
   r.drift_ns = median(std::vector<int64_t>(late.end() - long(r.window), late.end())) -

@@ -6,33 +6,6 @@
 
 namespace omnileap::simtool {
 
-namespace {
-
-[[maybe_unused]] double magnitude(const Vec3& v) { return v.norm(); }
-[[maybe_unused]] double magnitude(double x) { return std::abs(x); }
-
-// |liftoff_v_est - liftoff_v_true| when hil::JumpResult has both fields
-// (the lift-off estimate's report), else NaN: the summary line is left out.
-template <class R>
-auto liftoffError(const R& r, int) -> decltype(magnitude(r.liftoff_v_est - r.liftoff_v_true)) {
-  return magnitude(r.liftoff_v_est - r.liftoff_v_true);
-}
-template <class R>
-double liftoffError(const R&, long) {
-  return NAN;
-}
-// The estimator's own share: against the truth at the sample's time stamp.
-template <class R>
-auto liftoffSampleError(const R& r, int) -> decltype(magnitude(r.liftoff_v_est - r.liftoff_v_true_at_sample)) {
-  return magnitude(r.liftoff_v_est - r.liftoff_v_true_at_sample);
-}
-template <class R>
-double liftoffSampleError(const R&, long) {
-  return NAN;
-}
-
-}  // namespace
-
 double percentile(const std::vector<double>& sorted, double p) {
   if (sorted.empty()) return 0.0;
   const double rank = std::ceil(p * double(sorted.size()));
@@ -63,9 +36,11 @@ void printSweepSummary(const std::vector<NamedResult>& plan, bool randomized, un
     cmd_ratio = std::max(cmd_ratio, r.max_commanded_ratio);
     applied_ratio = std::max(applied_ratio, r.max_torque_ratio);
     if (r.lifted_off) {
-      const double le = liftoffError(r, 0);
+      // |v_est - v_true| at lift-off, and the estimator's own share: against
+      // the truth at the sample's time stamp.
+      const double le = (r.liftoff_v_est - r.liftoff_v_true).norm();
       if (std::isfinite(le)) lift.push_back(le);
-      const double ls = liftoffSampleError(r, 0);
+      const double ls = (r.liftoff_v_est - r.liftoff_v_true_at_sample).norm();
       if (std::isfinite(ls)) lift_sample.push_back(ls);
     }
   }

@@ -1,7 +1,6 @@
 // The summary lines of omnileap-sim --sweep: success rate, landing error
 // statistics, peak torque against the limits, safe-state count, lift-off
-// velocity error (when the jump results carry the estimate) and the draws
-// that failed.
+// velocity error and the draws that failed.
 #pragma once
 
 #include <vector>

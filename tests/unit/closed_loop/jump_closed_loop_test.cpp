@@ -69,7 +69,7 @@ TEST(JumpClosedLoop, ForwardJumpGoesThroughEveryPhaseInOrderAndLands) {
 // attitude reference turning with the momentum-compensation rate and the
 // stiff attitude PD, the nominal robot lands 2-4 deg nose-up in these
 // directions (with a level attitude reference it landed 11-13.4 deg
-// nose-up; with no compensation 10-11 deg). Sideways the legs swing back in
+// nose-up; with no compensation 10.3-11.4 deg). Sideways the legs swing back in
 // flight and the body lands rolled 9.9 deg: the roll bound is 12 deg, short
 // of the 15 deg failure limit.
 TEST(JumpClosedLoop, NominalJumpsLandWithinTenDegreesOfPitch) {

@@ -26,6 +26,20 @@ Vec12 standVec() {
   return q;
 }
 
+// Starts seq and feeds it the sample s, every motor answering and the IMU
+// fresh each tick, until the stand-up begins or the sequence fails (at most
+// 400 ticks).
+void runToStandUp(fw::StartupSequence& seq, const SensorData& s) {
+  seq.start();
+  fw::IoHealth h;
+  for (int64_t t = 0; t < 400 && !seq.failed() && seq.state() != StartupState::kStandUp; ++t) {
+    h.tick = t;
+    h.last_imu_tick = t;
+    for (int64_t& r : h.last_reply_tick) r = t;
+    seq.tick(h, s);
+  }
+}
+
 // Hand-fed: every motor that got an enter frame answers in the next tick,
 // and the joints follow q_ref exactly.
 TEST(StartupSequence, ExactTimelineOnAnIdealRobot) {
@@ -129,17 +143,10 @@ TEST(StartupSequence, InitialPostureOutsideTheLimitsIsAFaultNamingTheJoint) {
 TEST(StartupSequence, AKneeRestingOnItsStopIsAcceptedWithinTheMargin) {
   for (const double over : {0.04, 0.06}) {
     fw::StartupSequence seq;
-    seq.start();
-    fw::IoHealth h;
     SensorData s;
     s.joints.q = standVec();
     s.joints.q[2] = config::kRobot.limits.q_max[2] + over;  // FR_knee
-    for (int64_t t = 0; t < 400 && !seq.failed() && seq.state() != StartupState::kStandUp; ++t) {
-      h.tick = t;
-      h.last_imu_tick = t;
-      for (int64_t& r : h.last_reply_tick) r = t;
-      seq.tick(h, s);
-    }
+    runToStandUp(seq, s);
     if (over < 0.05) {
       EXPECT_EQ(seq.state(), StartupState::kStandUp) << over << " " << seq.faultText();
     } else {
@@ -156,18 +163,10 @@ TEST(StartupSequence, AKneeRestingOnItsStopIsAcceptedWithinTheMargin) {
 TEST(StartupSequence, ATrunkOnItsSideOrBackIsRefusedBeforeTheStandUp) {
   for (const double roll_deg : {45.0, 90.0, 180.0}) {
     fw::StartupSequence seq;
-    seq.start();
-    fw::IoHealth h;
     SensorData s;
     s.joints.q = standVec();
     s.imu.orientation = Quat(Eigen::AngleAxisd(roll_deg * M_PI / 180.0, Vec3::UnitX()));
-    int64_t t = 0;
-    for (; t < 400 && !seq.failed() && seq.state() != StartupState::kStandUp; ++t) {
-      h.tick = t;
-      h.last_imu_tick = t;
-      for (int64_t& r : h.last_reply_tick) r = t;
-      seq.tick(h, s);
-    }
+    runToStandUp(seq, s);
     if (roll_deg < 57.0) {
       EXPECT_EQ(seq.state(), StartupState::kStandUp) << roll_deg << " " << seq.faultText();
       continue;
